@@ -1,0 +1,172 @@
+"""The binder: a symbol index over the workspace and resolution of every reference.
+
+Lookup of a name written in file F, package P, inside top-level declaration D tries, in
+order: D's own nested names, P's names, F's explicit imports, F's wildcard imports, the
+default namespace (which is also where qualified names start), and the standard library.
+The first candidate with a symbol of an acceptable kind wins. Every miss is reported.
+"""
+from __future__ import annotations
+
+import difflib
+from dataclasses import dataclass
+
+from . import model as m
+from .diagnostics import Diagnostic, Related
+from .lower import RefUse
+from .source import FileSyntax
+
+STDLIB_NAMESPACE = "gddl.std"
+_GROUPS = {"unit": "unit", "robot": "robot", "link": "urdf", "joint": "urdf"}
+
+KIND_LABELS = {
+    "robot": "URDF robot", "link": "URDF link", "joint": "URDF joint", "frame": "frame",
+    "orientation_frame": "orientation frame", "point": "point", "body": "body", "pose": "pose",
+    "affordance": "affordance", "region": "region", "object": "object", "material": "material",
+    "motion": "motion spec", "wrench": "wrench", "task": "manipulation task",
+    "primitive_task": "primitive task", "virtual_finger": "virtual finger",
+    "taxonomy": "grasp taxonomy", "grasp": "taxonomy grasp", "category": "taxonomy category",
+    "manipulator": "manipulator", "hand_part": "palm or digit", "sampler": "pose sampler",
+    "prototype": "grasp prototype", "dimension": "dimension", "unit": "unit",
+    "subconfiguration": "subconfiguration", "template": "grasp template",
+    "specification": "grasp specification", "friction": "friction", "element": "element",
+}
+
+
+def kind_label(kind: str) -> str:
+    return KIND_LABELS.get(kind, kind)
+
+
+def a_kind(kind: str) -> str:
+    label = kind_label(kind)
+    return ("an " if label[0] in "aeiouAEIOU" else "a ") + label
+
+
+@dataclass(frozen=True, eq=False)
+class Symbol:
+    qname: str
+    kind: str
+    element: m.Decl
+    path: str
+    namespace: str
+
+
+class SymbolIndex:
+    """All symbols of a workspace by qualified name (a name may carry several kinds, e.g.
+    an Object and the URDF robot of its kinematics)."""
+
+    def __init__(self) -> None:
+        self.by_qname: dict[str, list[Symbol]] = {}
+        self.namespaces: set[str] = set()
+        self.duplicates: list[tuple[Symbol, Symbol]] = []
+
+    def add(self, decl: m.Decl, path: str, namespace: str) -> None:
+        sym = Symbol(decl.qname, decl.kind, decl, path, namespace)
+        existing = self.by_qname.setdefault(decl.qname, [])
+        group = _GROUPS.get(decl.kind, "element")
+        clash = next((s for s in existing if _GROUPS.get(s.kind, "element") == group), None)
+        if clash is not None:
+            self.duplicates.append((clash, sym))
+        existing.append(sym)
+        for child in decl.children():
+            self.add(child, path, namespace)
+
+    def add_namespace(self, namespace: str) -> None:
+        parts = namespace.split(".")
+        for i in range(1, len(parts) + 1):
+            self.namespaces.add(".".join(parts[:i]))
+
+    def of_kinds(self, kinds: frozenset[str]) -> list[Symbol]:
+        return [s for syms in self.by_qname.values() for s in syms if s.kind in kinds]
+
+
+@dataclass(frozen=True)
+class FileScope:
+    explicit: tuple[str, ...]      # `import a.b.name` targets
+    wildcards: tuple[str, ...]     # `import a.b.*` prefixes ("a.b")
+
+
+def file_scope(fs: FileSyntax) -> FileScope:
+    explicit = tuple(i.target for i in fs.imports if i.target and not i.wildcard)
+    wildcards = tuple(i.target[:-2] for i in fs.imports if i.target and i.wildcard)
+    return FileScope(explicit, wildcards)
+
+
+def candidates(use: RefUse, scope: FileScope) -> list[str]:
+    text = use.ref.text
+    head, _, rest = text.partition(".")
+    out = []
+    if use.scope:
+        out.append(f"{use.scope}.{text}")
+    if use.namespace:
+        out.append(f"{use.namespace}.{text}")
+    for target in scope.explicit:
+        if target.rsplit(".", 1)[-1] == head:
+            out.append(target + (f".{rest}" if rest else ""))
+    out += [f"{w}.{text}" for w in scope.wildcards]
+    out.append(text)
+    out.append(f"{STDLIB_NAMESPACE}.{text}")
+    return out
+
+
+class Binder:
+    def __init__(self, index: SymbolIndex) -> None:
+        self.index = index
+        self._names_by_kinds: dict[frozenset[str], list[str]] = {}
+
+    def resolve(self, use: RefUse, scope: FileScope) -> tuple[Symbol | None, Diagnostic | None]:
+        wrong: Symbol | None = None
+        for qname in candidates(use, scope):
+            syms = self.index.by_qname.get(qname)
+            if not syms:
+                continue
+            for sym in syms:
+                if sym.kind in use.ref.expect:
+                    return sym, None
+            wrong = wrong or syms[0]
+        ref = use.ref
+        want = " or ".join(sorted(kind_label(k) for k in ref.expect))
+        if wrong is not None:
+            hint = ""
+            if "robot" in ref.expect:
+                hint = "; a URDF robot is bound by importing its file: import \"path/to/robot.urdf\""
+            return None, Diagnostic(
+                "reference-kind-mismatch",
+                f"'{ref.text}' is {a_kind(wrong.kind)}, but {a_kind(sorted(ref.expect)[0]) if len(ref.expect) == 1 else 'a ' + want} is expected here{hint}",
+                ref.span, related=(Related(wrong.element.name_span, f"'{ref.text}' is declared here"),))
+        suggestions = self.suggest(use, scope)
+        code = "unknown-unit" if ref.expect == frozenset({"unit"}) else "unresolved-reference"
+        what = "unit" if code == "unknown-unit" else want
+        hint = f"; did you mean {' or '.join(repr(s) for s in suggestions)}?" if suggestions else ""
+        return None, Diagnostic(code, f"unknown {what} '{ref.text}'{hint}", ref.span,
+                                data={"suggestions": tuple(suggestions)})
+
+    def suggest(self, use: RefUse, scope: FileScope) -> list[str]:
+        kinds = use.ref.expect
+        names = self._names_by_kinds.get(kinds)
+        if names is None:
+            names = sorted({s.qname for s in self.index.of_kinds(kinds)})
+            self._names_by_kinds[kinds] = names
+        prefixes = [p for p in (use.scope, use.namespace, *scope.wildcards, STDLIB_NAMESPACE) if p]
+        forms = set()
+        for qname in names:
+            forms.add(qname)
+            for p in prefixes:
+                if qname.startswith(p + "."):
+                    forms.add(qname[len(p) + 1:])
+        return difflib.get_close_matches(use.ref.text, sorted(forms), n=3, cutoff=0.6)
+
+    def check_import(self, imp: m.Import) -> Diagnostic | None:
+        if imp.target is None:
+            return None
+        span = imp.target_span or imp.span
+        if imp.wildcard:
+            prefix = imp.target[:-2]
+            if prefix in self.index.namespaces:
+                return None
+            close = difflib.get_close_matches(prefix, sorted(self.index.namespaces), n=1)
+            hint = f"; did you mean '{close[0]}.*'?" if close else ""
+            return Diagnostic("import-not-found", f"no package '{prefix}' in the workspace{hint}", span,
+                              data={"suggestions": tuple(c + ".*" for c in close)})
+        if imp.target in self.index.by_qname:
+            return None
+        return Diagnostic("import-not-found", f"nothing named '{imp.target}' to import", span)

@@ -1,0 +1,74 @@
+"""Nodes shared by all domains: declarations, references, quantities, imports."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import ClassVar
+
+from ..span import Span
+
+
+@dataclass(frozen=True, kw_only=True)
+class Node:
+    span: Span
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class Decl(Node):
+    """A named element. `name` is as declared ({frame}, [orientation] keep their brackets);
+    `qname` is the fully qualified name (package, enclosing declarations, name)."""
+
+    KIND: ClassVar[str] = "element"
+    name: str
+    qname: str
+    name_span: Span
+    doc: str | None = None
+
+    @property
+    def kind(self) -> str:
+        return self.KIND
+
+    def children(self) -> tuple["Decl", ...]:
+        """Nested declarations that are symbols of their own (qualified by this one)."""
+        return ()
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class Ref(Node):
+    """A name as written at a use site, with the kinds of element acceptable there.
+    Identity-hashed: the analysis maps each Ref object to what it resolves to."""
+
+    text: str
+    expect: frozenset[str]
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class UnitFactor(Node):
+    symbol: Ref
+    power: int = 1
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class Quantity(Node):
+    """`value unit`, e.g. `10 cm.s^-1`. `expect` names the dimension classes accepted at
+    this position (units.DIMENSION_CLASSES), or is empty where any dimension goes."""
+
+    value: float
+    factors: tuple[UnitFactor, ...]
+    expect: tuple[str, ...] = ()
+
+    @property
+    def unit_text(self) -> str:
+        return ".".join(f.symbol.text + (f"^{f.power}" if f.power != 1 else "") for f in self.factors)
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class Import(Node):
+    """`import "file.urdf"` (path), `import a.b.*` or `import a.b.name` (target)."""
+
+    path: str | None = None
+    target: str | None = None
+    target_span: Span | None = None
+
+    @property
+    def wildcard(self) -> bool:
+        return bool(self.target and self.target.endswith(".*"))

@@ -1,0 +1,67 @@
+"""Task domain (thesis 5.4): TFF motion specs, manipulation tasks, evaluation criteria."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .base import Decl, Node, Quantity, Ref
+from .geometry import Vector
+
+AXES = ("xt", "yt", "zt", "axt", "ayt", "azt")
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class AxisSpec(Node):
+    axis: str
+    mode: str          # "velocity" or "force"
+    value: Quantity
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class MotionSpecDecl(Decl):
+    KIND = "motion"
+    axes: tuple[AxisSpec, ...]
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class Usage(Node):
+    region: Ref
+    usage: str         # "Required", "Hint" or "Forbidden"
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class Criterion(Node):
+    """ForceClosure, EpsilonQuality, VolumeQuality, TaskWrenchSpace or RegionUsage."""
+
+    kind: str
+    threshold: float | None = None
+    usages: tuple[Usage, ...] = ()
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class PrimitiveTaskDecl(Decl):
+    """DirectManipulationTask, ToolUseTask, JointActivationTask or LinkActivationTask;
+    fields that a kind does not have stay empty."""
+
+    KIND = "primitive_task"
+    task_kind: str
+    criteria: tuple[Criterion, ...]
+    task_type: str | None = None          # MotionOriented / ContactOriented
+    task_frame: Ref | None = None
+    tool_frame: Ref | None = None
+    motions: tuple[Ref, ...] = ()
+    wrenches: tuple[Ref, ...] = ()
+    direction: str | None = None          # Positive / Negative
+    joint: Ref | None = None
+    link: Ref | None = None
+    force: Quantity | None = None
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class ManipulationTaskDecl(Decl):
+    KIND = "task"
+    affordances: tuple[Ref, ...]
+    gravity: Vector | None
+    tasks: tuple[PrimitiveTaskDecl, ...]
+
+    def children(self) -> tuple[Decl, ...]:
+        return self.tasks

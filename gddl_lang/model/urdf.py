@@ -1,0 +1,71 @@
+"""Kinematics from URDF files, lowered into frozen data with their source lines.
+
+Transforms are 4x4 homogeneous matrices (metres) stored as nested tuples so the data
+stays hashable and immutable; `numpy.array(t)` gives the matrix.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .base import Decl
+
+Matrix4 = tuple[tuple[float, float, float, float], ...]
+
+
+@dataclass(frozen=True, kw_only=True)
+class UrdfGeometry:
+    """One collision element: kind box (size xyz), cylinder (radius, length), sphere
+    (radius) or mesh (filename, scale xyz); `origin` relative to the link frame."""
+
+    kind: str
+    params: tuple[float, ...]
+    origin: Matrix4
+    filename: str | None = None
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class UrdfLink(Decl):
+    KIND = "link"
+    robot: str
+    collisions: tuple[UrdfGeometry, ...]
+    mass: float | None
+    inertial_origin: Matrix4 | None
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class UrdfJoint(Decl):
+    """A joint; limits in SI (rad for revolute, m for prismatic), None when absent."""
+
+    KIND = "joint"
+    robot: str
+    joint_type: str
+    parent: str
+    child: str
+    origin: Matrix4
+    axis: tuple[float, float, float]
+    lower: float | None
+    upper: float | None
+    mimic: str | None = None
+    multiplier: float = 1.0
+    offset: float = 0.0
+
+    @property
+    def movable(self) -> bool:
+        return self.joint_type in ("revolute", "continuous", "prismatic")
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class UrdfRobot(Decl):
+    KIND = "robot"
+    links: tuple[UrdfLink, ...]
+    joints: tuple[UrdfJoint, ...]
+    root: str | None
+
+    def children(self) -> tuple[Decl, ...]:
+        return self.links + self.joints
+
+    def link(self, name: str) -> UrdfLink | None:
+        return next((link for link in self.links if link.name == name), None)
+
+    def joint(self, name: str) -> UrdfJoint | None:
+        return next((j for j in self.joints if j.name == name), None)

@@ -1,0 +1,64 @@
+"""One `.gddl` file parsed, recovered and lowered: the unit of caching per file."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from . import model as m
+from .diagnostics import Diagnostic
+from .lower import Lowered, RefUse, lower
+from .parser import parse
+from .recovery import package_body, split
+from .span import LineIndex
+
+
+@dataclass(frozen=True, eq=False)
+class FileSyntax:
+    path: str
+    text: str
+    index: LineIndex
+    imports: tuple[m.Import, ...]
+    decls: tuple[tuple[str, m.Decl], ...]      # (namespace, declaration)
+    refs: tuple[RefUse, ...]
+    quantities: tuple[m.Quantity, ...]
+    diagnostics: tuple[Diagnostic, ...]
+    recovered: bool = False                    # True when the fast whole-file parse failed
+
+
+def parse_file(text: str, path: str) -> FileSyntax:
+    """Parse, recover from syntax errors, and lower one file. Never raises on user input."""
+    index = LineIndex(text)
+    out = Lowered()
+    tx, problem = parse(text)
+    if tx is not None:
+        lower(tx, path, index, 0, out)
+    else:
+        _recover(text, path, index, 0, len(text), "", out)
+    return FileSyntax(path, text, index, tuple(out.imports), tuple(out.decls), tuple(out.refs),
+                      tuple(out.quantities), tuple(out.diagnostics), recovered=tx is None)
+
+
+def _recover(text: str, path: str, index: LineIndex, start: int, end: int, namespace: str,
+             out: Lowered) -> None:
+    for a, b in split(text, start, end):
+        chunk = text[a:b]
+        tx, problem = parse(chunk)
+        if tx is not None:
+            lower(tx, path, index, a, out, namespace)
+            continue
+        pkg = package_body(text, a, b)
+        if pkg is not None:
+            name, body_start, body_end, closed = pkg
+            inner = f"{namespace}.{name}" if namespace else name
+            if not closed:
+                out.diagnostics.append(Diagnostic(
+                    "syntax-error", f"syntax error: package '{name}' is not closed with '}}'",
+                    index.span(path, a, body_start)))
+            _recover(text, path, index, body_start, body_end, inner, out)
+            continue
+        where = a + problem.offset
+        stop = text.find("\n", where)
+        stop = b if stop < 0 or stop > b else stop
+        first = chunk.strip().splitlines()[0][:60] if chunk.strip() else ""
+        out.diagnostics.append(Diagnostic(
+            "syntax-error", f"{problem.message} (in the declaration starting '{first}'; "
+            "it is skipped until fixed)", index.span(path, where, max(stop, where + 1))))

@@ -1,0 +1,267 @@
+"""Strict URDF loading: lxml for XML errors with line numbers and for structural checks,
+then yourdfpy for the robot's parsed structure, lowered into frozen model data.
+
+yourdfpy alone is lenient (it recovers from broken XML and drops missing meshes with a
+log line), so every problem is found here first and becomes a diagnostic.
+"""
+from __future__ import annotations
+
+import io
+import logging
+import os
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+from lxml import etree
+
+from .model import UrdfGeometry, UrdfJoint, UrdfLink, UrdfRobot
+from .span import Span
+
+JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
+
+
+@dataclass(frozen=True)
+class UrdfProblem:
+    code: str           # urdf-not-found, urdf-invalid, urdf-mesh-missing
+    message: str
+    line: int | None    # 1-based line in the URDF file
+
+
+@dataclass(frozen=True)
+class UrdfResult:
+    path: str
+    robot: UrdfRobot | None
+    problems: tuple[UrdfProblem, ...]
+
+
+def load(path: str) -> UrdfResult:
+    """Load `path` strictly; cached while the file's size and mtime stay the same."""
+    try:
+        st = os.stat(path)
+    except OSError:
+        return UrdfResult(path, None, (UrdfProblem("urdf-not-found", f"URDF file '{path}' does not exist", None),))
+    return _load(path, st.st_mtime_ns, st.st_size)
+
+
+@lru_cache(maxsize=64)
+def _load(path: str, mtime: int, size: int) -> UrdfResult:
+    try:
+        data = Path(path).read_bytes()
+    except OSError as err:
+        return UrdfResult(path, None, (UrdfProblem("urdf-not-found", f"cannot read '{path}': {err.strerror}", None),))
+    try:
+        root = etree.fromstring(data, etree.XMLParser(recover=False, remove_comments=True))
+    except etree.XMLSyntaxError as err:
+        line = err.lineno if err.lineno else None
+        return UrdfResult(path, None, (UrdfProblem("urdf-invalid", f"not well-formed XML: {err.msg}", line),))
+    problems = _check_structure(root, Path(path))
+    if any(p.code == "urdf-invalid" for p in problems):
+        return UrdfResult(path, None, tuple(problems))
+    try:
+        robot = _lower(root, data, path)
+    except Exception as err:  # yourdfpy raising on something we did not foresee
+        problems.append(UrdfProblem("urdf-invalid", f"cannot read the robot: {err}", None))
+        robot = None
+    return UrdfResult(path, robot, tuple(problems))
+
+
+def _floats(text: str | None, count: int) -> list[float] | None:
+    try:
+        values = [float(v) for v in (text or "").split()]
+    except ValueError:
+        return None
+    return values if len(values) == count else None
+
+
+def _check_structure(root, path: Path) -> list[UrdfProblem]:
+    problems: list[UrdfProblem] = []
+
+    def bad(msg: str, el) -> None:
+        problems.append(UrdfProblem("urdf-invalid", msg, el.sourceline))
+
+    if root.tag != "robot":
+        bad(f"the root element is <{root.tag}>, not <robot>", root)
+        return problems
+    if not root.get("name"):
+        bad("<robot> has no name attribute", root)
+    links: dict[str, object] = {}
+    for link in root.findall("link"):
+        name = link.get("name")
+        if not name:
+            bad("<link> has no name attribute", link)
+        elif name in links:
+            bad(f"link '{name}' is defined twice", link)
+        links[name] = link
+        for geom in link.iter("geometry"):
+            problems += _check_geometry(geom, path)
+    children: dict[str, str] = {}
+    joint_names = {j.get("name") for j in root.findall("joint")}
+    seen_joints: set[str] = set()
+    for joint in root.findall("joint"):
+        name, jtype = joint.get("name"), joint.get("type")
+        label = f"joint '{name}'"
+        if not name:
+            bad("<joint> has no name attribute", joint)
+        elif name in seen_joints:
+            bad(f"{label} is defined twice", joint)
+        seen_joints.add(name)
+        if jtype not in JOINT_TYPES:
+            bad(f"{label} has type '{jtype}'; expected one of {', '.join(JOINT_TYPES)}", joint)
+        for role in ("parent", "child"):
+            el = joint.find(role)
+            target = el.get("link") if el is not None else None
+            if target is None:
+                bad(f"{label} has no <{role} link=...>", joint)
+            elif target not in links:
+                bad(f"{label} names {role} link '{target}', which is not a link of this robot", el)
+        child = joint.find("child")
+        if child is not None and child.get("link") in children:
+            bad(f"link '{child.get('link')}' is the child of two joints", joint)
+        elif child is not None and child.get("link"):
+            children[child.get("link")] = name
+        limit = joint.find("limit")
+        if jtype in ("revolute", "prismatic"):
+            if limit is None or limit.get("lower") is None or limit.get("upper") is None:
+                bad(f"{label} is {jtype} but has no <limit lower=... upper=...>", joint)
+            elif _floats(limit.get("lower"), 1) is None or _floats(limit.get("upper"), 1) is None:
+                bad(f"{label} has a non-numeric limit", limit)
+            elif float(limit.get("lower")) > float(limit.get("upper")):
+                bad(f"{label} has lower limit {limit.get('lower')} above upper {limit.get('upper')}", limit)
+        axis = joint.find("axis")
+        if axis is not None:
+            xyz = _floats(axis.get("xyz"), 3)
+            if xyz is None or not any(xyz):
+                bad(f"{label} has axis '{axis.get('xyz')}'; expected three numbers, not all zero", axis)
+        mimic = joint.find("mimic")
+        if mimic is not None and mimic.get("joint") not in joint_names:
+            bad(f"{label} mimics '{mimic.get('joint')}', which is not a joint of this robot", mimic)
+        for origin in joint.findall("origin"):
+            problems += _check_origin(origin, label)
+    roots = [n for n in links if n not in children]
+    if links and len(roots) != 1:
+        bad(f"the links form {len(roots)} trees ({', '.join(sorted(map(str, roots))[:5])}); "
+            "a robot has exactly one root link", root)
+    if not links:
+        bad("the robot has no links", root)
+    return problems
+
+
+def _check_origin(origin, label: str) -> list[UrdfProblem]:
+    out = []
+    for attr in ("xyz", "rpy"):
+        if origin.get(attr) is not None and _floats(origin.get(attr), 3) is None:
+            out.append(UrdfProblem("urdf-invalid", f"{label} has origin {attr}='{origin.get(attr)}'; "
+                                   "expected three numbers", origin.sourceline))
+    return out
+
+
+def _check_geometry(geom, path: Path) -> list[UrdfProblem]:
+    out = []
+    shape = next(iter(geom), None)
+    if shape is None:
+        return [UrdfProblem("urdf-invalid", "<geometry> is empty", geom.sourceline)]
+    need = {"box": [("size", 3)], "cylinder": [("radius", 1), ("length", 1)], "sphere": [("radius", 1)]}
+    if shape.tag in need:
+        for attr, count in need[shape.tag]:
+            values = _floats(shape.get(attr), count)
+            if values is None or any(v <= 0 for v in values):
+                out.append(UrdfProblem("urdf-invalid", f"<{shape.tag}> needs positive {attr} "
+                                       f"({count} number{'s' if count > 1 else ''}), got '{shape.get(attr)}'",
+                                       shape.sourceline))
+    elif shape.tag == "mesh":
+        filename = shape.get("filename")
+        if not filename:
+            out.append(UrdfProblem("urdf-invalid", "<mesh> has no filename", shape.sourceline))
+        elif resolve_mesh(filename, path) is None:
+            out.append(UrdfProblem("urdf-mesh-missing", f"mesh '{filename}' not found", shape.sourceline))
+    else:
+        out.append(UrdfProblem("urdf-invalid", f"unknown geometry <{shape.tag}>", shape.sourceline))
+    return out
+
+
+def resolve_mesh(filename: str, urdf: Path) -> Path | None:
+    """A mesh URI as a file: `package://pkg/rest` against every ancestor folder of the
+    URDF that contains `pkg` (or is named `pkg`), `file://` and relative paths."""
+    if filename.startswith("package://"):
+        pkg, _, rest = filename[len("package://"):].partition("/")
+        for folder in urdf.resolve().parents:
+            for candidate in (folder / pkg / rest, folder / rest if folder.name == pkg else None):
+                if candidate is not None and candidate.is_file():
+                    return candidate
+        return None
+    if filename.startswith("file://"):
+        candidate = Path(filename[len("file://"):])
+    else:
+        candidate = Path(filename)
+        if not candidate.is_absolute():
+            candidate = urdf.parent / candidate
+    return candidate if candidate.is_file() else None
+
+
+def _matrix(origin) -> tuple:
+    m = np.eye(4) if origin is None else np.asarray(origin, dtype=float)
+    return tuple(tuple(float(v) for v in row) for row in m)
+
+
+def _lower(root, data: bytes, path: str) -> UrdfRobot:
+    import yourdfpy  # heavy import (trimesh); only needed once a URDF is valid
+
+    logging.getLogger("yourdfpy").setLevel(logging.ERROR)
+    parsed = yourdfpy.URDF.load(io.BytesIO(data), build_scene_graph=False, load_meshes=False,
+                                load_collision_meshes=False, build_collision_scene_graph=False,
+                                mesh_dir=str(Path(path).parent)).robot
+    lines = {("link", el.get("name")): el.sourceline for el in root.findall("link")}
+    lines.update({("joint", el.get("name")): el.sourceline for el in root.findall("joint")})
+    robot_name = parsed.name
+
+    def span(kind: str, name: str) -> Span:
+        line = (lines.get((kind, name)) or 1) - 1
+        return Span(path, 0, 0, line, 0, line, 0)
+
+    links = []
+    for link in parsed.links:
+        collisions = tuple(g for g in (_geometry(c) for c in link.collisions) if g is not None)
+        inertial = link.inertial
+        links.append(UrdfLink(name=link.name, qname=f"{robot_name}.{link.name}", span=span("link", link.name),
+                              name_span=span("link", link.name), robot=robot_name, collisions=collisions,
+                              mass=float(inertial.mass) if inertial is not None and inertial.mass is not None else None,
+                              inertial_origin=_matrix(inertial.origin) if inertial is not None else None))
+    joints = []
+    for j in parsed.joints:
+        axis = tuple(float(v) for v in (j.axis if j.axis is not None else (1.0, 0.0, 0.0)))
+        norm = float(np.linalg.norm(axis)) or 1.0
+        limit = j.limit
+        lower = upper = None
+        if limit is not None and j.type in ("revolute", "prismatic"):
+            lower, upper = float(limit.lower), float(limit.upper)
+        mimic = j.mimic
+        joints.append(UrdfJoint(
+            name=j.name, qname=f"{robot_name}.{j.name}", span=span("joint", j.name),
+            name_span=span("joint", j.name), robot=robot_name, joint_type=j.type, parent=j.parent,
+            child=j.child, origin=_matrix(j.origin), axis=tuple(a / norm for a in axis),
+            lower=lower, upper=upper, mimic=mimic.joint if mimic is not None else None,
+            multiplier=float(mimic.multiplier) if mimic is not None and mimic.multiplier is not None else 1.0,
+            offset=float(mimic.offset) if mimic is not None and mimic.offset is not None else 0.0))
+    children = {j.child for j in joints}
+    root_link = next((link.name for link in links if link.name not in children), None)
+    robot_span = Span(path, 0, 0, (root.sourceline or 1) - 1, 0, (root.sourceline or 1) - 1, 0)
+    return UrdfRobot(name=robot_name, qname=robot_name, span=robot_span, name_span=robot_span,
+                     links=tuple(links), joints=tuple(joints), root=root_link)
+
+
+def _geometry(collision) -> UrdfGeometry | None:
+    g = collision.geometry
+    origin = _matrix(collision.origin)
+    if g.box is not None:
+        return UrdfGeometry(kind="box", params=tuple(float(v) for v in g.box.size), origin=origin)
+    if g.cylinder is not None:
+        return UrdfGeometry(kind="cylinder", params=(float(g.cylinder.radius), float(g.cylinder.length)), origin=origin)
+    if g.sphere is not None:
+        return UrdfGeometry(kind="sphere", params=(float(g.sphere.radius),), origin=origin)
+    if g.mesh is not None:
+        scale = g.mesh.scale if g.mesh.scale is not None else (1.0, 1.0, 1.0)
+        scale = (float(scale),) * 3 if np.isscalar(scale) else tuple(float(v) for v in scale)
+        return UrdfGeometry(kind="mesh", params=scale, origin=origin, filename=g.mesh.filename)
+    return None

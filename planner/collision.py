@@ -1,0 +1,252 @@
+"""Collision and distance queries: the project's only use of python-fcl.
+
+Geometry is built from primitives (FCL's are centred on their local origin
+and z-aligned; the cone's apex is at +length/2) or from triangle meshes
+(a BVH of the surface).  ``CollisionObject`` pairs geometry with a 4x4 pose
+(object frame -> world, metres).  Every result here is in world coordinates
+and in one orientation convention, whatever FCL does internally.
+
+FCL conventions on this python-fcl (0.7.0.x), pinned by
+``tests/planner/test_fcl_conventions.py``, that this module normalises:
+
+* Contact normals point from o1 to o2 for shape-shape, mesh-mesh and
+  mesh-shape, but from o2 to o1 for shape-mesh (o1 a primitive, o2 a mesh).
+  Shape-mesh pairs are therefore queried mesh-first and the result reversed.
+* Distance nearest points are in world coordinates for shape-shape and
+  mesh-mesh, but in each object's LOCAL frame for mesh-shape pairs (and
+  swapped as well for shape-mesh).  They are mapped back to world here.
+* Unsigned distance of overlapping primitives is -1 (with nearest points at
+  the origin); of overlapping meshes 0.  ``distance`` returns 0.0 for both.
+* Contacts involving a mesh are reported per intersecting triangle: their
+  positions are triangle overlap points and their depths are unreliable
+  (sphere-mesh depths even come out negative).  ``Contacts.exact`` is False
+  for such pairs; only their normals should be trusted.
+* A mesh is a surface, not a solid: a body entirely inside a closed mesh
+  neither collides with it nor is at distance 0.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Literal
+
+import fcl
+import numpy as np
+
+Kind = Literal["box", "sphere", "cylinder", "cone", "mesh"]
+
+_PRIMITIVES = frozenset({"box", "sphere", "cylinder", "cone"})
+# Contacts whose normal is shorter than this carry no direction (FCL reports
+# such contacts for touching, coplanar mesh faces) and are dropped.
+_MIN_NORMAL_LENGTH = 0.5
+_ROTATION_TOLERANCE = 1e-6
+
+
+@dataclass(frozen=True, eq=False)
+class Geometry:
+    """Collision geometry in its local frame.
+
+    ``dimensions`` are, in metres: box (x, y, z) side lengths; sphere
+    (radius,); cylinder and cone (radius, length); mesh () (see vertices).
+    """
+
+    kind: Kind
+    dimensions: tuple[float, ...]
+    _fcl: fcl.CollisionGeometry = field(repr=False)
+
+    @property
+    def is_mesh(self) -> bool:
+        return self.kind == "mesh"
+
+
+@dataclass(frozen=True, eq=False)
+class CollisionObject:
+    """Geometry placed in the world by ``pose`` (4, 4), object -> world, m."""
+
+    geometry: Geometry
+    pose: np.ndarray = field(repr=False)
+    _fcl: fcl.CollisionObject = field(repr=False)
+
+
+@dataclass(frozen=True, eq=False)
+class NearestPoints:
+    """Closest points of two separated objects, world coordinates, metres.
+
+    ``point_a`` and ``point_b`` are (3,) arrays on the surfaces of a and b,
+    or None when the objects overlap (then ``distance`` is 0.0 and
+    ``reason`` says so).
+    """
+
+    distance: float
+    point_a: np.ndarray | None
+    point_b: np.ndarray | None
+    reason: str | None = None
+
+
+@dataclass(frozen=True, eq=False)
+class Contacts:
+    """Penetration contacts between a and b, world coordinates.
+
+    ``points`` (k, 3) m; ``normals`` (k, 3) unit vectors pointing from a to b
+    (out of a, into b); ``depths`` (k,) m, non-negative.  ``exact`` is False
+    when a mesh is involved: then there is one contact per intersecting
+    triangle and points and depths are approximate (see module docstring).
+    """
+
+    points: np.ndarray
+    normals: np.ndarray
+    depths: np.ndarray
+    exact: bool
+
+
+def box(size: tuple[float, float, float] | np.ndarray) -> Geometry:
+    """Box with side lengths (x, y, z), metres, centred on the origin."""
+    x, y, z = _positive(size, 3, "box size")
+    return Geometry("box", (x, y, z), fcl.Box(x, y, z))
+
+
+def sphere(radius: float) -> Geometry:
+    """Sphere of ``radius`` metres centred on the origin."""
+    (r,) = _positive((radius,), 1, "sphere radius")
+    return Geometry("sphere", (r,), fcl.Sphere(r))
+
+
+def cylinder(radius: float, length: float) -> Geometry:
+    """Cylinder along z, centred, spanning z in [-length/2, length/2], m."""
+    r, length_ = _positive((radius, length), 2, "cylinder radius and length")
+    return Geometry("cylinder", (r, length_), fcl.Cylinder(r, length_))
+
+
+def cone(radius: float, length: float) -> Geometry:
+    """Cone along z, base disk of ``radius`` at z = -length/2, apex at
+    z = +length/2, metres."""
+    r, length_ = _positive((radius, length), 2, "cone radius and length")
+    return Geometry("cone", (r, length_), fcl.Cone(r, length_))
+
+
+def mesh(vertices: np.ndarray, faces: np.ndarray) -> Geometry:
+    """Triangle mesh surface from (n, 3) vertices (m) and (k, 3) vertex
+    indices per face, as an OBBRSS bounding-volume hierarchy."""
+    v = np.asarray(vertices, dtype=float)
+    f = np.asarray(faces)
+    if v.ndim != 2 or v.shape[1] != 3 or v.shape[0] < 3:
+        raise ValueError(f"vertices must have shape (n >= 3, 3), got {v.shape}")
+    if not np.all(np.isfinite(v)):
+        raise ValueError("vertices contain non-finite values")
+    if f.ndim != 2 or f.shape[1] != 3 or f.shape[0] < 1 or not np.issubdtype(f.dtype, np.integer):
+        raise ValueError(f"faces must be an integer array of shape (k >= 1, 3), got {f.shape} {f.dtype}")
+    if f.min() < 0 or f.max() >= v.shape[0]:
+        raise ValueError("faces index vertices that do not exist")
+    model = fcl.BVHModel()
+    model.beginModel(f.shape[0], v.shape[0])
+    model.addSubModel(v, f.astype(np.int64))
+    model.endModel()
+    return Geometry("mesh", (), model)
+
+
+def collision_object(geometry: Geometry, pose: np.ndarray | None = None) -> CollisionObject:
+    """Place ``geometry`` in the world with a rigid (4, 4) pose (default
+    identity).  Cheap: the geometry (and a mesh's BVH) is shared."""
+    t = _rigid_pose(np.eye(4) if pose is None else pose)
+    obj = fcl.CollisionObject(geometry._fcl, fcl.Transform(t[:3, :3], t[:3, 3]))
+    return CollisionObject(geometry, t, obj)
+
+
+def collide(a: CollisionObject, b: CollisionObject) -> bool:
+    """True iff a and b touch or overlap (mesh surfaces: see module doc)."""
+    request = fcl.CollisionRequest()
+    return fcl.collide(a._fcl, b._fcl, request, fcl.CollisionResult()) > 0
+
+
+def distance(a: CollisionObject, b: CollisionObject) -> float:
+    """Separation of a and b in metres, >= 0; 0.0 whenever they overlap
+    (never negative, for every pair type)."""
+    d = fcl.distance(a._fcl, b._fcl, fcl.DistanceRequest(), fcl.DistanceResult())
+    return max(float(d), 0.0)
+
+
+def nearest_points(a: CollisionObject, b: CollisionObject) -> NearestPoints:
+    """Distance and closest surface points of a and b in world coordinates."""
+    swap = _is_shape_mesh(a, b)
+    first, second = (b, a) if swap else (a, b)
+    d, p_first, p_second = _fcl_nearest_points(first, second)
+    if d <= 0.0:
+        return NearestPoints(0.0, None, None, "objects overlap: nearest points are undefined")
+    if first.geometry.is_mesh != second.geometry.is_mesh:
+        # Mesh-shape distance reports each point in its own object's frame.
+        p_first, p_second = _to_world(first.pose, p_first), _to_world(second.pose, p_second)
+    point_a, point_b = (p_second, p_first) if swap else (p_first, p_second)
+    return NearestPoints(d, point_a, point_b)
+
+
+def penetrating_contacts(a: CollisionObject, b: CollisionObject,
+                         max_contacts: int = 64) -> Contacts:
+    """Up to ``max_contacts`` contacts of a and b; normals point from a to b.
+
+    Contacts FCL reports without a direction are dropped.  Empty (0, 3)
+    arrays when a and b do not collide.
+    """
+    if max_contacts < 1:
+        raise ValueError(f"max_contacts must be >= 1, got {max_contacts}")
+    swap = _is_shape_mesh(a, b)
+    first, second = (b, a) if swap else (a, b)
+    points, normals, depths = _fcl_contacts(first, second, max_contacts)
+    length = np.linalg.norm(normals, axis=1)
+    keep = length > _MIN_NORMAL_LENGTH
+    normals = normals[keep] / length[keep, None]
+    if swap:  # FCL's first -> second is b -> a here
+        normals = -normals
+    exact = not (a.geometry.is_mesh or b.geometry.is_mesh)
+    return Contacts(points[keep], normals, np.abs(depths[keep]), exact)
+
+
+def _fcl_contacts(o1: CollisionObject, o2: CollisionObject,
+                  max_contacts: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """FCL's raw contacts, as FCL orders and orients them: positions (k, 3),
+    normals (k, 3) and penetration depths (k,)."""
+    request = fcl.CollisionRequest(num_max_contacts=max_contacts, enable_contact=True)
+    result = fcl.CollisionResult()
+    fcl.collide(o1._fcl, o2._fcl, request, result)
+    contacts = result.contacts
+    return (np.array([c.pos for c in contacts], dtype=float).reshape(-1, 3),
+            np.array([c.normal for c in contacts], dtype=float).reshape(-1, 3),
+            np.array([c.penetration_depth for c in contacts], dtype=float))
+
+
+def _fcl_nearest_points(o1: CollisionObject,
+                        o2: CollisionObject) -> tuple[float, np.ndarray, np.ndarray]:
+    """FCL's raw distance and nearest points, in whatever frame FCL uses."""
+    request = fcl.DistanceRequest(enable_nearest_points=True)
+    result = fcl.DistanceResult()
+    d = float(fcl.distance(o1._fcl, o2._fcl, request, result))
+    p1, p2 = (np.asarray(p, dtype=float) for p in result.nearest_points)
+    return d, p1, p2
+
+
+def _is_shape_mesh(a: CollisionObject, b: CollisionObject) -> bool:
+    return not a.geometry.is_mesh and b.geometry.is_mesh
+
+
+def _to_world(pose: np.ndarray, local: np.ndarray) -> np.ndarray:
+    return pose[:3, :3] @ local + pose[:3, 3]
+
+
+def _positive(values, count: int, name: str) -> tuple[float, ...]:
+    arr = np.asarray(values, dtype=float).reshape(-1)
+    if arr.shape != (count,) or not np.all(np.isfinite(arr)) or np.any(arr <= 0):
+        raise ValueError(f"{name} must be {count} finite positive number(s), got {values!r}")
+    return tuple(float(x) for x in arr)
+
+
+def _rigid_pose(pose: np.ndarray) -> np.ndarray:
+    t = np.asarray(pose, dtype=float)
+    if t.shape != (4, 4) or not np.all(np.isfinite(t)):
+        raise ValueError(f"pose must be a finite (4, 4) matrix, got shape {t.shape}")
+    r = t[:3, :3]
+    if (not np.allclose(t[3], (0.0, 0.0, 0.0, 1.0))
+            or not np.allclose(r.T @ r, np.eye(3), atol=_ROTATION_TOLERANCE)
+            or np.linalg.det(r) < 0):
+        raise ValueError("pose must be rigid: orthonormal rotation with det +1, last row 0 0 0 1")
+    t = t.copy()
+    t.setflags(write=False)  # the FCL object would not follow later edits
+    return t

@@ -1,0 +1,125 @@
+"""Primitive contact wrenches of linearised Coulomb friction cones.
+
+A point contact with friction can push along its inward normal ``n`` with any
+force inside the cone ``|f_t| <= mu * f_n``.  The cone is approximated by a
+pyramid with ``edges`` edge forces ``f_k = n + mu (cos t_k t1 + sin t_k t2)``,
+``t_k = 2 pi k / edges``, each with unit normal component.  The grasp wrench
+space of Ferrari & Canny (1992) is the convex hull of the wrenches
+``(f_k, torque_scale * (p - c) x f_k)`` of all contacts (see
+``planner.quality``).
+
+Units: points and centre in metres, forces in units of the contact normal
+force (dimensionless), torques in metres times that unit, multiplied by
+``torque_scale`` (1/m; callers pass 1 / object max radius so that force and
+torque coordinates are commensurable).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+# Normals shorter than this are treated as missing rather than normalised.
+_MIN_NORMAL_LENGTH = 1e-12
+
+
+def friction_cone_wrenches(
+    points: np.ndarray,
+    normals: np.ndarray,
+    mu: float | np.ndarray,
+    edges: int = 8,
+    center: Sequence[float] | np.ndarray = (0.0, 0.0, 0.0),
+    torque_scale: float = 1.0,
+    *,
+    tangents: np.ndarray | None = None,
+) -> np.ndarray:
+    """Primitive wrenches of the pyramidal friction cones of point contacts.
+
+    Args:
+        points: (n, 3) contact points in the object frame, metres.
+        normals: (n, 3) INWARD object normals (into the object, the direction
+            the finger pushes); normalised here, must be non-zero.
+        mu: Coulomb friction coefficient, > 0; a scalar or an (n,) array.
+        edges: number of pyramid edges per cone, >= 3.
+        center: (3,) torque reference point (usually the centre of mass), m.
+        torque_scale: factor applied to the torques, 1/m (1 / max radius).
+        tangents: optional (n, 3) first tangent direction ``t1`` per contact
+            (projected onto the tangent plane and normalised).  By default a
+            deterministic tangent is derived from the normal alone; pass it
+            when the pyramid orientation matters, e.g. to make the wrench set
+            rotate exactly with the contacts.
+
+    Returns:
+        (n * edges, 6) array; row ``i * edges + k`` is edge ``k`` of contact
+        ``i`` as (fx, fy, fz, tx, ty, tz).  Zero contacts give a (0, 6) array.
+
+    Raises:
+        ValueError: on malformed arguments (programmer errors).
+    """
+    p = _as_vectors(points, "points")
+    n = _unit_rows(_as_vectors(normals, "normals"), "normals")
+    if p.shape[0] != n.shape[0]:
+        raise ValueError(f"points has {p.shape[0]} rows but normals has {n.shape[0]}")
+    mu_arr = _friction_coefficients(mu, p.shape[0])
+    if not isinstance(edges, (int, np.integer)) or edges < 3:
+        raise ValueError(f"edges must be an integer >= 3, got {edges!r}")
+    c = np.asarray(center, dtype=float)
+    if c.shape != (3,) or not np.all(np.isfinite(c)):
+        raise ValueError(f"center must be a finite (3,) vector, got shape {c.shape}")
+    if not np.isfinite(torque_scale) or torque_scale <= 0:
+        raise ValueError(f"torque_scale must be finite and > 0, got {torque_scale!r}")
+    if p.shape[0] == 0:
+        return np.zeros((0, 6))
+
+    t1 = _default_tangents(n) if tangents is None else _tangents_from(tangents, n)
+    t2 = np.cross(n, t1)
+    angles = 2.0 * np.pi * np.arange(edges) / edges
+    # (n, edges, 3): normal plus mu times a unit tangent on the cone's rim.
+    rim = (np.cos(angles)[None, :, None] * t1[:, None, :]
+           + np.sin(angles)[None, :, None] * t2[:, None, :])
+    forces = n[:, None, :] + mu_arr[:, None, None] * rim
+    torques = torque_scale * np.cross((p - c)[:, None, :], forces)
+    return np.concatenate([forces, torques], axis=2).reshape(-1, 6)
+
+
+def _as_vectors(a: np.ndarray, name: str) -> np.ndarray:
+    arr = np.asarray(a, dtype=float)
+    if arr.ndim != 2 or arr.shape[1] != 3:
+        raise ValueError(f"{name} must have shape (n, 3), got {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} contains non-finite values")
+    return arr
+
+
+def _unit_rows(v: np.ndarray, name: str) -> np.ndarray:
+    length = np.linalg.norm(v, axis=1)
+    if np.any(length < _MIN_NORMAL_LENGTH):
+        raise ValueError(f"{name} contains zero-length vectors")
+    return v / length[:, None]
+
+
+def _friction_coefficients(mu: float | np.ndarray, n: int) -> np.ndarray:
+    m = np.asarray(mu, dtype=float)
+    if m.ndim == 0:
+        m = np.full(n, float(m))
+    elif m.shape != (n,):
+        raise ValueError(f"mu must be a scalar or have shape ({n},), got {m.shape}")
+    if not np.all(np.isfinite(m)) or np.any(m <= 0):
+        raise ValueError("mu must be finite and > 0 (frictionless contacts are not cones)")
+    return m
+
+
+def _default_tangents(n: np.ndarray) -> np.ndarray:
+    """(n, 3) unit tangents: normal crossed with its least-aligned world axis."""
+    axis = np.eye(3)[np.argmin(np.abs(n), axis=1)]
+    t = np.cross(n, axis)
+    return t / np.linalg.norm(t, axis=1)[:, None]
+
+
+def _tangents_from(tangents: np.ndarray, n: np.ndarray) -> np.ndarray:
+    t = _as_vectors(tangents, "tangents")
+    if t.shape != n.shape:
+        raise ValueError(f"tangents must have shape {n.shape}, got {t.shape}")
+    t = t - np.sum(t * n, axis=1)[:, None] * n
+    return _unit_rows(t, "tangents (after projection onto the tangent plane)")

@@ -1,0 +1,250 @@
+"""Pins python-fcl's conventions on this machine and shows that
+planner.collision normalises them.
+
+The raw FCL behaviour is read through collision's private ``_fcl_*``
+helpers, so this file needs no ``import fcl`` (collision is the only module
+that imports it) and pins exactly what the wrapper relies on.  If python-fcl
+changes one of these conventions, the ``test_raw_*`` tests fail first.
+"""
+
+import numpy as np
+import pytest
+import trimesh
+from scipy.spatial.transform import Rotation
+
+from planner import collision as col
+
+ICOSPHERE = trimesh.creation.icosphere(subdivisions=3, radius=1.0)
+MESH_TOLERANCE = 0.02  # icosphere faces lie up to ~0.01 m inside the unit sphere
+
+
+def make(kind):
+    return {
+        "sphere": lambda: col.sphere(1.0),
+        "box": lambda: col.box((2.0, 2.0, 2.0)),
+        "cylinder": lambda: col.cylinder(1.0, 2.0),
+        "cone": lambda: col.cone(1.0, 2.0),
+        "mesh": lambda: col.mesh(ICOSPHERE.vertices, ICOSPHERE.faces),
+    }[kind]()
+
+
+def pose(rotation=np.eye(3), translation=(0.0, 0.0, 0.0)):
+    t = np.eye(4)
+    t[:3, :3] = rotation
+    t[:3, 3] = translation
+    return t
+
+
+FRAME = pose(Rotation.from_euler("xyz", [30, -50, 70], degrees=True).as_matrix(), (4.0, -2.0, 7.0))
+
+
+def overlapping_pair(kind_a, kind_b, gap=-0.2):
+    """a and b touching along the x axis of FRAME, each with unit extent along
+    x, overlapping by -gap; every FCL result is checked against FRAME's x."""
+    a = col.collision_object(make(kind_a), FRAME)
+    b = col.collision_object(make(kind_b), FRAME @ pose(translation=(2.0 + gap, 0.0, 0.0)))
+    return a, b, FRAME[:3, 0]
+
+
+# (a, b, does FCL's raw contact normal point from o1 to o2?)
+CONTACT_PAIRS = [
+    ("sphere", "sphere", True),
+    ("box", "sphere", True),
+    ("cylinder", "box", True),
+    ("mesh", "mesh", True),
+    ("mesh", "sphere", True),
+    ("mesh", "box", True),
+    ("sphere", "mesh", False),  # shape-mesh: FCL flips the normal
+    ("box", "mesh", False),
+    ("cylinder", "mesh", False),
+]
+
+
+@pytest.mark.parametrize("kind_a,kind_b,o1_to_o2", CONTACT_PAIRS)
+def test_raw_fcl_contact_normal_direction(kind_a, kind_b, o1_to_o2):
+    a, b, a_to_b = overlapping_pair(kind_a, kind_b)
+    _, normals, _ = col._fcl_contacts(a, b, 64)
+    assert len(normals) > 0
+    along = normals @ a_to_b
+    if o1_to_o2:
+        assert np.all(along > 0.5)
+    else:
+        assert np.all(along < -0.5)
+
+
+def test_raw_sphere_mesh_depths_are_negative_and_per_triangle():
+    a, b, _ = overlapping_pair("sphere", "mesh")
+    points, _, depths = col._fcl_contacts(a, b, 64)
+    assert len(depths) > 1  # one contact per intersecting triangle
+    assert np.all(depths <= 0.0)
+    assert len(np.unique(np.round(points, 6), axis=0)) > 1
+
+
+@pytest.mark.parametrize("kind_a,kind_b", [(a, b) for a, b, _ in CONTACT_PAIRS] +
+                         [("cone", "mesh"), ("mesh", "cone"), ("cone", "box")])
+def test_wrapper_contact_normals_point_from_a_to_b(kind_a, kind_b):
+    a, b, a_to_b = overlapping_pair(kind_a, kind_b)
+    contacts = col.penetrating_contacts(a, b)
+    assert len(contacts.normals) > 0
+    np.testing.assert_allclose(np.linalg.norm(contacts.normals, axis=1), 1.0)
+    assert np.all(contacts.normals @ a_to_b > 0.5)
+    assert np.all(contacts.depths >= 0.0)
+    assert contacts.exact == (kind_a != "mesh" and kind_b != "mesh")
+    # Swapping the arguments reverses the normals.
+    swapped = col.penetrating_contacts(b, a)
+    assert np.all(swapped.normals @ a_to_b < -0.5)
+
+
+def test_exact_contacts_of_primitives():
+    a, b, a_to_b = overlapping_pair("sphere", "sphere")
+    contacts = col.penetrating_contacts(a, b)
+    np.testing.assert_allclose(contacts.normals, [a_to_b], atol=1e-9)
+    np.testing.assert_allclose(contacts.depths, [0.2], atol=1e-9)
+    np.testing.assert_allclose(contacts.points, [FRAME[:3, 3] + 0.9 * a_to_b], atol=1e-9)
+
+
+def test_no_contacts_when_apart():
+    a, b, _ = overlapping_pair("box", "mesh", gap=0.5)
+    contacts = col.penetrating_contacts(a, b)
+    assert contacts.points.shape == (0, 3) and contacts.normals.shape == (0, 3)
+    assert not col.collide(a, b)
+
+
+# Separated pairs with distinct poses, so world and local frames differ.
+POSE_A = pose(Rotation.from_euler("xyz", [10, 20, 30], degrees=True).as_matrix(), (1.0, 2.0, 3.0))
+POSE_B = pose(Rotation.from_euler("xyz", [-40, 5, 70], degrees=True).as_matrix(), (4.0, -1.0, 5.0))
+
+
+def separated_pair(kind_a, kind_b):
+    """a and b (sphere or mesh sphere, unit radius) apart; their true closest
+    points in world coordinates."""
+    a = col.collision_object(make(kind_a), POSE_A)
+    b = col.collision_object(make(kind_b), POSE_B)
+    centre_a, centre_b = POSE_A[:3, 3], POSE_B[:3, 3]
+    u = (centre_b - centre_a) / np.linalg.norm(centre_b - centre_a)
+    return a, b, centre_a + u, centre_b - u
+
+
+def local(pose_, point):
+    return pose_[:3, :3].T @ (point - pose_[:3, 3])
+
+
+# (a, b, frame FCL reports nearest points in, whether FCL swaps them)
+NEAREST_PAIRS = [
+    ("sphere", "sphere", "world", False),
+    ("mesh", "mesh", "world", False),
+    ("mesh", "sphere", "local", False),
+    ("sphere", "mesh", "local", True),
+]
+
+
+@pytest.mark.parametrize("kind_a,kind_b,frame,swapped", NEAREST_PAIRS)
+def test_raw_fcl_nearest_point_frames(kind_a, kind_b, frame, swapped):
+    a, b, world_a, world_b = separated_pair(kind_a, kind_b)
+    _, p1, p2 = col._fcl_nearest_points(a, b)
+    if frame == "world":
+        expected = (world_a, world_b)
+    else:
+        expected = (local(POSE_A, world_a), local(POSE_B, world_b))
+    if swapped:
+        expected = expected[::-1]
+    np.testing.assert_allclose(p1, expected[0], atol=MESH_TOLERANCE)
+    np.testing.assert_allclose(p2, expected[1], atol=MESH_TOLERANCE)
+
+
+def test_raw_box_sphere_nearest_points_are_world():
+    a = col.collision_object(make("box"), POSE_A)
+    b = col.collision_object(make("sphere"), POSE_A @ pose(translation=(3.0, 0.2, 0.1)))
+    _, p1, p2 = col._fcl_nearest_points(a, b)
+    np.testing.assert_allclose(p1, (POSE_A @ [1.0, 0.2, 0.1, 1.0])[:3], atol=1e-6)
+    np.testing.assert_allclose(p2, (POSE_A @ [2.0, 0.2, 0.1, 1.0])[:3], atol=1e-6)
+
+
+@pytest.mark.parametrize("kind_a,kind_b", [p[:2] for p in NEAREST_PAIRS])
+def test_wrapper_nearest_points_are_world(kind_a, kind_b):
+    a, b, world_a, world_b = separated_pair(kind_a, kind_b)
+    result = col.nearest_points(a, b)
+    assert result.reason is None
+    np.testing.assert_allclose(result.point_a, world_a, atol=MESH_TOLERANCE)
+    np.testing.assert_allclose(result.point_b, world_b, atol=MESH_TOLERANCE)
+    expected = np.linalg.norm(world_b - world_a)
+    assert result.distance == pytest.approx(expected, abs=MESH_TOLERANCE)
+    assert col.distance(a, b) == pytest.approx(result.distance, abs=1e-9)
+
+
+@pytest.mark.parametrize("kind_a", ["box", "cylinder", "cone", "mesh"])
+def test_wrapper_nearest_points_box_face_region(kind_a):
+    # A unit sphere (mesh or not) off the +x face of a: the point on a is on
+    # its x = +1 face or rim, the point on the sphere faces a.
+    a = col.collision_object(make(kind_a), POSE_A)
+    for kind_b in ("sphere", "mesh"):
+        b = col.collision_object(make(kind_b), POSE_A @ pose(translation=(3.0, 0.0, -0.5)))
+        result = col.nearest_points(a, b)
+        pb = local(POSE_A, result.point_b)
+        assert np.linalg.norm(pb - [3.0, 0.0, -0.5]) == pytest.approx(1.0, abs=MESH_TOLERANCE)
+        assert result.distance == pytest.approx(
+            np.linalg.norm(local(POSE_A, result.point_a) - pb), abs=1e-6)
+
+
+def test_raw_overlap_distance_is_minus_one_for_primitives_and_zero_for_meshes():
+    a, b, _ = overlapping_pair("sphere", "sphere")
+    assert col._fcl_nearest_points(a, b)[0] == -1.0
+    for kinds in [("mesh", "mesh"), ("sphere", "mesh"), ("mesh", "box")]:
+        a, b, _ = overlapping_pair(*kinds)
+        assert col._fcl_nearest_points(a, b)[0] == 0.0
+
+
+@pytest.mark.parametrize("kind_a,kind_b", [p[:2] for p in CONTACT_PAIRS])
+def test_wrapper_distance_is_zero_on_overlap(kind_a, kind_b):
+    a, b, _ = overlapping_pair(kind_a, kind_b)
+    assert col.collide(a, b)
+    assert col.distance(a, b) == 0.0
+    result = col.nearest_points(a, b)
+    assert result.distance == 0.0 and result.point_a is None and "overlap" in result.reason
+
+
+def test_mesh_is_a_surface_not_a_solid():
+    inner = col.collision_object(col.sphere(0.1))
+    shell = col.collision_object(make("mesh"))
+    assert not col.collide(inner, shell)
+    assert col.distance(inner, shell) == pytest.approx(0.9, abs=MESH_TOLERANCE)
+
+
+def test_primitives_are_centred_and_z_aligned_with_cone_apex_up():
+    probe = col.sphere(0.05)
+    def touches(geometry, point):
+        return col.collide(col.collision_object(geometry),
+                           col.collision_object(probe, pose(translation=point)))
+    cone, cylinder = col.cone(1.0, 2.0), col.cylinder(1.0, 2.0)
+    assert touches(cone, (0.9, 0.0, -0.9))      # wide near the base at -z
+    assert not touches(cone, (0.9, 0.0, 0.9))   # narrow near the apex at +z
+    assert touches(cone, (0.0, 0.0, 1.0))
+    assert touches(cylinder, (0.0, 0.0, 1.0)) and not touches(cylinder, (0.0, 0.0, 1.1))
+    assert touches(cylinder, (0.9, 0.0, 0.9)) and not touches(cylinder, (1.1, 0.0, 0.0))
+    box = col.box((2.0, 4.0, 6.0))
+    assert touches(box, (0.0, 0.0, 2.9)) and not touches(box, (0.0, 0.0, 3.1))
+    assert not touches(box, (1.1, 0.0, 0.0))
+
+
+@pytest.mark.parametrize("bad", [np.eye(3), np.diag([2.0, 1.0, 1.0, 1.0]),
+                                 np.diag([-1.0, 1.0, 1.0, 1.0])])
+def test_pose_must_be_rigid(bad):
+    with pytest.raises(ValueError):
+        col.collision_object(col.sphere(1.0), bad)
+
+
+def test_pose_is_read_only():
+    obj = col.collision_object(col.sphere(1.0), np.eye(4))
+    with pytest.raises(ValueError):
+        obj.pose[0, 3] = 1.0
+
+
+@pytest.mark.parametrize("build", [
+    lambda: col.sphere(0.0), lambda: col.box((1.0, -1.0, 1.0)), lambda: col.cone(1.0, np.inf),
+    lambda: col.mesh(np.zeros((3, 3)), np.array([[0, 1, 3]])),
+    lambda: col.mesh(np.zeros((3, 2)), np.array([[0, 1, 2]])),
+    lambda: col.mesh(np.zeros((3, 3)), np.array([[0.0, 1.0, 2.0]])),
+])
+def test_bad_geometry_raises(build):
+    with pytest.raises(ValueError):
+        build()
