@@ -166,7 +166,7 @@ def analyze(roots: Sequence[str | os.PathLike] = (), overlays: Mapping[str, str]
     std_units = {d.name: d for ns, d in stdlib().decls if d.kind == "unit"}
     evaluator = UnitEvaluator(lambda r: resolved[r].element if r in resolved else None, std_units)
     for fs in all_files:
-        guarded("unit evaluation", fs.path, diags, lambda fs=fs: evaluate(fs.quantities, evaluator, values, diags))
+        guarded("unit evaluation", fs.path, diags, lambda fs=fs: _evaluate_file(fs, evaluator, values, diags))
     diags.extend(evaluator.diagnostics)
     t3 = time.perf_counter()
     analysis = Analysis(MappingProxyType({f.path: f for f in all_files}), index, MappingProxyType(resolved),
@@ -180,6 +180,13 @@ def analyze(roots: Sequence[str | os.PathLike] = (), overlays: Mapping[str, str]
     timings = {"parse": t1 - t0, "bind": t2 - t1, "units": t3 - t2, "checks": t4 - t3, "total": t4 - t0}
     return Analysis(analysis.files, index, analysis.resolved, analysis.values, analysis.robots,
                     tuple(diags), MappingProxyType(timings), MappingProxyType(extras))
+
+
+def _evaluate_file(fs: FileSyntax, evaluator: UnitEvaluator, values: dict, diags: list) -> None:
+    for _, decl in fs.decls:       # every unit once, so cycles show where they are declared
+        if decl.kind == "unit":
+            evaluator.unit(decl)
+    evaluate(fs.quantities, evaluator, values, diags)
 
 
 def _index_file(fs: FileSyntax, index: SymbolIndex, robots: dict[str, m.UrdfRobot]) -> list[Diagnostic]:

@@ -38,7 +38,8 @@ def kind_label(kind: str) -> str:
 
 def a_kind(kind: str) -> str:
     label = kind_label(kind)
-    return ("an " if label[0] in "aeiouAEIOU" else "a ") + label
+    vowel = label[0] in "aeiou"    # "a URDF link", "an object"
+    return ("an " if vowel else "a ") + label
 
 
 @dataclass(frozen=True, eq=False)
@@ -122,7 +123,8 @@ class Binder:
             for sym in syms:
                 if sym.kind in use.ref.expect:
                     return sym, None
-            wrong = wrong or syms[0]
+            # The standard library's unit names (s, m, N) only matter where a unit goes.
+            wrong = wrong or next((x for x in syms if x.namespace != STDLIB_NAMESPACE), None)
         ref = use.ref
         want = " or ".join(sorted(kind_label(k) for k in ref.expect))
         if wrong is not None:

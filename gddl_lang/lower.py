@@ -150,7 +150,8 @@ class Lowerer:
 
     # ---- top level -------------------------------------------------------------------
     def model(self, tx_model) -> None:
-        for item in tx_model.items:
+        # textX returns '' rather than a model for a text with nothing but comments.
+        for item in getattr(tx_model, "items", ()):
             self.top_item(item)
 
     def top_item(self, item) -> None:

@@ -55,10 +55,19 @@ def _recover(text: str, path: str, index: LineIndex, start: int, end: int, names
                     index.span(path, a, body_start)))
             _recover(text, path, index, body_start, body_end, inner, out)
             continue
-        where = a + problem.offset
+        where = a + min(problem.offset, _code_end(chunk))
         stop = text.find("\n", where)
         stop = b if stop < 0 or stop > b else stop
         first = chunk.strip().splitlines()[0][:60] if chunk.strip() else ""
         out.diagnostics.append(Diagnostic(
             "syntax-error", f"{problem.message} (in the declaration starting '{first}'; "
             "it is skipped until fixed)", index.span(path, where, max(stop, where + 1))))
+
+
+def _code_end(chunk: str) -> int:
+    """Offset just past the chunk's last line of code (trailing blank and comment-only
+    lines dropped), where an error "at the end of the declaration" is best shown."""
+    lines = chunk.splitlines(keepends=True)
+    while lines and (not lines[-1].strip() or lines[-1].lstrip().startswith("//")):
+        lines.pop()
+    return len("".join(lines).rstrip())

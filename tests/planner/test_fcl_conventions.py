@@ -13,9 +13,12 @@ import trimesh
 from scipy.spatial.transform import Rotation
 
 from planner import collision as col
+from planner import contact_geometry as cg
 
 ICOSPHERE = trimesh.creation.icosphere(subdivisions=3, radius=1.0)
-MESH_TOLERANCE = 0.02  # icosphere faces lie up to ~0.01 m inside the unit sphere
+# Icosphere faces lie up to ~0.01 m inside the unit sphere, and a facet's
+# closest point may sit a few centimetres off the true sphere's one.
+MESH_TOLERANCE = 0.05
 
 
 def make(kind):
@@ -80,8 +83,7 @@ def test_raw_sphere_mesh_depths_are_negative_and_per_triangle():
     assert len(np.unique(np.round(points, 6), axis=0)) > 1
 
 
-@pytest.mark.parametrize("kind_a,kind_b", [(a, b) for a, b, _ in CONTACT_PAIRS] +
-                         [("cone", "mesh"), ("mesh", "cone"), ("cone", "box")])
+@pytest.mark.parametrize("kind_a,kind_b", [(a, b) for a, b, _ in CONTACT_PAIRS])
 def test_wrapper_contact_normals_point_from_a_to_b(kind_a, kind_b):
     a, b, a_to_b = overlapping_pair(kind_a, kind_b)
     contacts = col.penetrating_contacts(a, b)
@@ -93,6 +95,23 @@ def test_wrapper_contact_normals_point_from_a_to_b(kind_a, kind_b):
     # Swapping the arguments reverses the normals.
     swapped = col.penetrating_contacts(b, a)
     assert np.all(swapped.normals @ a_to_b < -0.5)
+
+
+@pytest.mark.parametrize("ball", ["sphere", "mesh"])
+@pytest.mark.parametrize("cone_first", [True, False])
+def test_wrapper_cone_contact_normals(ball, cone_first):
+    # A unit sphere pressed 0.1 m into the cone's slanted side.
+    slant = np.array([2.0, 0.0, 1.0]) / np.sqrt(5.0)  # outward, for radius 1, length 2
+    centre = np.array([0.5, 0.0, 0.0]) + 0.9 * slant
+    cone = col.collision_object(make("cone"), FRAME)
+    other = col.collision_object(make(ball), FRAME @ pose(translation=centre))
+    out_of_cone = FRAME[:3, :3] @ slant
+    if cone_first:
+        normals = col.penetrating_contacts(cone, other).normals
+    else:
+        normals = -col.penetrating_contacts(other, cone).normals
+    assert len(normals) > 0
+    assert np.all(normals @ out_of_cone > 0.8)
 
 
 def test_exact_contacts_of_primitives():
@@ -129,6 +148,10 @@ def local(pose_, point):
     return pose_[:3, :3].T @ (point - pose_[:3, 3])
 
 
+def world(pose_, point):
+    return pose_[:3, :3] @ point + pose_[:3, 3]
+
+
 # (a, b, frame FCL reports nearest points in, whether FCL swaps them)
 NEAREST_PAIRS = [
     ("sphere", "sphere", "world", False),
@@ -139,7 +162,7 @@ NEAREST_PAIRS = [
 
 
 @pytest.mark.parametrize("kind_a,kind_b,frame,swapped", NEAREST_PAIRS)
-def test_raw_fcl_nearest_point_frames(kind_a, kind_b, frame, swapped):
+def test_raw_fcl_nearest_point_frames_for_spheres(kind_a, kind_b, frame, swapped):
     a, b, world_a, world_b = separated_pair(kind_a, kind_b)
     _, p1, p2 = col._fcl_nearest_points(a, b)
     if frame == "world":
@@ -152,12 +175,73 @@ def test_raw_fcl_nearest_point_frames(kind_a, kind_b, frame, swapped):
     np.testing.assert_allclose(p2, expected[1], atol=MESH_TOLERANCE)
 
 
-def test_raw_box_sphere_nearest_points_are_world():
-    a = col.collision_object(make("box"), POSE_A)
-    b = col.collision_object(make("sphere"), POSE_A @ pose(translation=(3.0, 0.2, 0.1)))
+OFF_SIDE = np.array([3.0, 0.0, -0.5])  # unit sphere centre beside a shape, in its frame
+
+
+def closest_on_shape(kind):
+    """Closest point (shape frame) of ``make(kind)`` to OFF_SIDE, analytically;
+    for a convex shape it is also the shape's nearest point to the sphere."""
+    query = OFF_SIDE[None]
+    surface = {
+        "sphere": lambda: cg.sphere_surface(1.0, query),
+        "mesh": lambda: cg.sphere_surface(1.0, query),  # the icosphere, roughly
+        "box": lambda: cg.box_surface((2.0, 2.0, 2.0), query),
+        "cylinder": lambda: cg.cylinder_surface(1.0, 2.0, query),
+        "cone": lambda: cg.cone_surface(1.0, 2.0, query),
+    }[kind]()
+    return surface.points[0]
+
+
+def on_ball(shape_point):
+    """The unit sphere's nearest point to ``shape_point`` (shape frame)."""
+    u = shape_point - OFF_SIDE
+    return OFF_SIDE + u / np.linalg.norm(u)
+
+
+@pytest.mark.parametrize("kind_a,kind_b,swapped", [
+    ("box", "sphere", False),
+    ("cylinder", "sphere", False),
+    ("cone", "sphere", False),
+    ("mesh", "box", False),        # mesh-shape: world, except spheres
+    ("mesh", "cylinder", False),
+    ("mesh", "cone", False),
+    ("box", "mesh", True),         # shape-mesh: swapped
+    ("cylinder", "mesh", True),
+    ("cone", "mesh", True),
+])
+def test_raw_fcl_nearest_points_are_world_for_non_spheres(kind_a, kind_b, swapped):
+    # The non-sphere sits at POSE_A, the (mesh) unit sphere beside it.
+    shape_kind, ball_kind = (kind_b, kind_a) if kind_a == "mesh" and kind_b != "mesh" else (kind_a, kind_b)
+    shape = col.collision_object(make(shape_kind), POSE_A)
+    ball = col.collision_object(make(ball_kind), POSE_A @ pose(translation=OFF_SIDE))
+    a, b = (shape, ball) if kind_a == shape_kind else (ball, shape)
     _, p1, p2 = col._fcl_nearest_points(a, b)
-    np.testing.assert_allclose(p1, (POSE_A @ [1.0, 0.2, 0.1, 1.0])[:3], atol=1e-6)
-    np.testing.assert_allclose(p2, (POSE_A @ [2.0, 0.2, 0.1, 1.0])[:3], atol=1e-6)
+    p_a, p_b = (p2, p1) if swapped else (p1, p2)
+    p_shape, p_ball = (p_a, p_b) if a is shape else (p_b, p_a)
+    expected = closest_on_shape(shape_kind)
+    np.testing.assert_allclose(p_shape, world(POSE_A, expected), atol=MESH_TOLERANCE)
+    np.testing.assert_allclose(p_ball, world(POSE_A, on_ball(expected)), atol=MESH_TOLERANCE)
+
+
+@pytest.mark.parametrize("kind_a", ["box", "cylinder", "cone", "sphere", "mesh"])
+@pytest.mark.parametrize("kind_b", ["sphere", "mesh"])
+@pytest.mark.parametrize("ball_first", [False, True])
+def test_wrapper_nearest_points_are_world_for_every_pair(kind_a, kind_b, ball_first):
+    shape = col.collision_object(make(kind_a), POSE_A)
+    ball = col.collision_object(make(kind_b), POSE_A @ pose(translation=OFF_SIDE))
+    if ball_first:
+        result = col.nearest_points(ball, shape)
+        p_shape, p_ball = result.point_b, result.point_a
+    else:
+        result = col.nearest_points(shape, ball)
+        p_shape, p_ball = result.point_a, result.point_b
+    assert result.reason is None
+    expected = closest_on_shape(kind_a)
+    np.testing.assert_allclose(p_shape, world(POSE_A, expected), atol=MESH_TOLERANCE)
+    np.testing.assert_allclose(p_ball, world(POSE_A, on_ball(expected)), atol=MESH_TOLERANCE)
+    assert result.distance == pytest.approx(np.linalg.norm(p_ball - p_shape), abs=1e-6)
+    # GJK (cone, cylinder) is accurate to about 1e-6 m, and not exactly symmetric.
+    assert col.distance(shape, ball) == pytest.approx(result.distance, abs=1e-5)
 
 
 @pytest.mark.parametrize("kind_a,kind_b", [p[:2] for p in NEAREST_PAIRS])
@@ -172,26 +256,33 @@ def test_wrapper_nearest_points_are_world(kind_a, kind_b):
     assert col.distance(a, b) == pytest.approx(result.distance, abs=1e-9)
 
 
-@pytest.mark.parametrize("kind_a", ["box", "cylinder", "cone", "mesh"])
-def test_wrapper_nearest_points_box_face_region(kind_a):
-    # A unit sphere (mesh or not) off the +x face of a: the point on a is on
-    # its x = +1 face or rim, the point on the sphere faces a.
-    a = col.collision_object(make(kind_a), POSE_A)
-    for kind_b in ("sphere", "mesh"):
-        b = col.collision_object(make(kind_b), POSE_A @ pose(translation=(3.0, 0.0, -0.5)))
-        result = col.nearest_points(a, b)
-        pb = local(POSE_A, result.point_b)
-        assert np.linalg.norm(pb - [3.0, 0.0, -0.5]) == pytest.approx(1.0, abs=MESH_TOLERANCE)
-        assert result.distance == pytest.approx(
-            np.linalg.norm(local(POSE_A, result.point_a) - pb), abs=1e-6)
+@pytest.mark.parametrize("kind_a,kind_b,raw", [
+    ("sphere", "sphere", -1.0), ("box", "sphere", -1.0), ("cylinder", "box", -1.0),
+    ("mesh", "box", -1.0), ("box", "mesh", -1.0), ("mesh", "cylinder", -1.0),
+    ("mesh", "mesh", 0.0),
+])
+def test_raw_overlap_distance(kind_a, kind_b, raw):
+    a, b, _ = overlapping_pair(kind_a, kind_b)
+    assert col._fcl_nearest_points(a, b)[0] == raw
 
 
-def test_raw_overlap_distance_is_minus_one_for_primitives_and_zero_for_meshes():
-    a, b, _ = overlapping_pair("sphere", "sphere")
-    assert col._fcl_nearest_points(a, b)[0] == -1.0
-    for kinds in [("mesh", "mesh"), ("sphere", "mesh"), ("mesh", "box")]:
-        a, b, _ = overlapping_pair(*kinds)
-        assert col._fcl_nearest_points(a, b)[0] == 0.0
+@pytest.mark.parametrize("kind_a,kind_b", [("sphere", "mesh"), ("mesh", "sphere")])
+def test_raw_sphere_mesh_overlap_distance_is_near_zero_of_either_sign(kind_a, kind_b):
+    # Not -1 like other primitive pairs, and sometimes slightly positive, so
+    # the sign cannot tell overlap: the wrapper calls collide first.
+    rng = np.random.default_rng(0)
+    values = []
+    for seed in range(60):
+        a = col.collision_object(make(kind_a), pose(Rotation.random(random_state=seed).as_matrix()))
+        u = rng.normal(size=3)
+        offset = rng.uniform(0.3, 1.9) * u / np.linalg.norm(u)
+        b = col.collision_object(make(kind_b), pose(Rotation.random(random_state=99 + seed).as_matrix(),
+                                                    offset))
+        assert col.collide(a, b)
+        values.append(col._fcl_nearest_points(a, b)[0])
+    values = np.array(values)
+    assert np.all(np.abs(values) < 1e-12)
+    assert np.any(values >= 0.0)
 
 
 @pytest.mark.parametrize("kind_a,kind_b", [p[:2] for p in CONTACT_PAIRS])
