@@ -26,6 +26,24 @@ CODES: dict[str, str] = {
     "urdf-invalid": "an imported URDF file is not valid XML or not a valid robot",
     "urdf-mesh-missing": "a URDF mesh file cannot be found",
     "internal-error": "a bug in the checker; reported instead of crashing",
+    # constraint checks (thesis chapters 5 and 7.2)
+    "fixed-joint-value": "a subconfiguration gives a value for a fixed joint",
+    "mimic-joint-value": "a subconfiguration gives a value for a joint that mimics another",
+    "joint-value-dimension": "revolute joints take angles, prismatic joints lengths",
+    "joint-limit": "an open or close value lies outside the URDF joint limits",
+    "joint-not-in-hand": "a joint value names a joint outside the manipulator's own kinematics",
+    "digit-chain-invalid": "a digit's root and tip are not links of one kinematic chain of the hand",
+    "virtual-finger-count": "a subconfiguration does not map every virtual finger of its grasp",
+    "subconfiguration-pose-frame": "a subconfiguration's pose is not relative to the hand's base frame",
+    "contact-task-without-force": "a contact-oriented task's motions have no force axis",
+    "duplicate-category": "two categories of one taxonomy share a name",
+    "affordance-not-offered": "the prototype's object lacks an affordance its task requires",
+    "strategy-missing-task": "a grasp template has no strategy for a primitive task of the task",
+    "strategy-foreign-task": "a strategy's task is not a primitive task of the prototype's task",
+    "main-strategy-count": "a grasp template does not have exactly one Main strategy",
+    "main-frame-mismatch": "the main strategy's task frame is not the hand's grasp frame",
+    "region-not-on-object": "a region used by the task's criteria is not a region of the object",
+    "hand-cannot-perform-task": "no choice of subconfigurations sets every DOF of the hand once (algorithm 3)",
 }
 
 

@@ -96,3 +96,13 @@ def si_symbol(d: Dim) -> str:
     den = [s + (f"^{-p}" if p != -1 else "") for s, p in zip(symbols, d) if p < 0]
     text = ".".join(num) or "1"
     return text + ("/" + ".".join(den) if den else "") if (num or den) else ""
+
+
+_PINT_DIMS = ("[length]", "[mass]", "[time]", "[current]", "[temperature]", "[substance]",
+              "[luminosity]", "[angle]", "[solid_angle]")
+
+
+def dimension_vector(q: pint.Quantity) -> Dim:
+    """The GDDL dimension vector of a quantity from the registry."""
+    dims = q.dimensionality
+    return tuple(int(dims.get(name, 0)) for name in _PINT_DIMS)

@@ -10,12 +10,19 @@ from typing import Callable, Iterable
 from ..diagnostics import Diagnostic
 
 Check = Callable[..., Iterable[Diagnostic]]
-CHECKS: list[Check] = []
+
+
+def _checks() -> list[Check]:
+    from . import composition, feasibility, hand, task
+    return [hand.check_joint_values, hand.check_digits, hand.check_finger_maps,
+            hand.check_subconfiguration_poses, task.check_contact_tasks, task.check_taxonomies,
+            composition.check_affordances, composition.check_strategies, composition.check_regions,
+            feasibility.check_feasibility, feasibility.check_main_frame]
 
 
 def run_checks(analysis, extras: dict) -> list[Diagnostic]:
     from ..analysis import guarded
     out: list[Diagnostic] = []
-    for check in CHECKS:
+    for check in _checks():
         guarded(f"check {check.__name__}", "", out, lambda c=check: c(analysis, extras))
     return out

@@ -1,0 +1,32 @@
+"""Small helpers shared by the checks."""
+from __future__ import annotations
+
+from ..diagnostics import Diagnostic, Related
+from ..model import Decl, Quantity, UrdfRobot
+from ..units import describe, dimension_vector
+
+
+def related(decl: Decl | None, message: str) -> tuple[Related, ...]:
+    return (Related(decl.name_span, message),) if decl is not None else ()
+
+
+def robot_of(analysis, element) -> UrdfRobot | None:
+    robot = analysis.target(getattr(element, "kinematics", None))
+    return robot if isinstance(robot, UrdfRobot) else None
+
+
+def dimension_of(analysis, q: Quantity | None) -> tuple[int, ...] | None:
+    """The dimension vector of an evaluated quantity, or None."""
+    value = analysis.value(q)
+    return dimension_vector(value) if value is not None else None
+
+
+def quantity_text(q: Quantity) -> str:
+    return f"{q.value:g} {q.unit_text}"
+
+
+def error(code: str, message: str, span, rel: tuple[Related, ...] = (), **data) -> Diagnostic:
+    return Diagnostic(code, message, span, related=rel, data=data)
+
+
+__all__ = ["related", "robot_of", "dimension_of", "quantity_text", "error", "describe"]
