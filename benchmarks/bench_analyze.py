@@ -49,10 +49,12 @@ def main() -> None:
             total = best_of(run, repeat)
             checks = statistics.median(t["checks"] / t["total"] for t in timings)
             rows.append((label, nbytes, total, bare, checks))
-    base = rows[0][2]
-    print(f"{'size':>8} {'bytes':>9} {'analyze s':>10} {'textX s':>9} {'ratio':>6} {'checks':>7} {'vs 10KB':>8}")
+    base, bare_base = rows[0][2], rows[0][3]
+    print(f"{'size':>8} {'bytes':>9} {'analyze s':>10} {'textX s':>9} {'ratio':>6} {'checks':>7} "
+          f"{'vs 10KB':>8} {'textX vs 10KB':>14}")
     for label, nbytes, total, bare, checks in rows:
-        print(f"{label:>8} {nbytes:>9} {total:>10.3f} {bare:>9.3f} {total / bare:>6.2f} {checks:>7.1%} {total / base:>7.1f}x")
+        print(f"{label:>8} {nbytes:>9} {total:>10.3f} {bare:>9.3f} {total / bare:>6.2f} {checks:>7.1%} "
+              f"{total / base:>7.1f}x {bare / bare_base:>13.1f}x")
     print(f"goals: ratio <= 2.00; checks < 25%; 1 MB <= 110x the 10 KB time "
           f"(size ratio {rows[-1][1] / rows[0][1]:.0f}x)")
 

@@ -55,6 +55,7 @@ task_{k}: ManipulationTask {{
 }}
 taxonomy_{k}: GraspTaxonomy by "bench" {{
   power: Category {{ wrap: Grasp {{ id: 0 virtual_fingers: [VF1, VF2] }} }}
+  support: Category {{ hook: Grasp {{ id: 1 virtual_fingers: [VF1] }} }}
 }}
 hand_{k}: DextrousHand {{
   kinematics: sdh
@@ -63,6 +64,7 @@ hand_{k}: DextrousHand {{
     origin: {{base_{k}}}
     palm: Palm {{ links: [sdh.base_link, sdh.sdh_palm_link] }}
     thumb: Thumb {{ root: sdh.sdh_thumb_1_link tip: sdh.sdh_thumb_3_link }}
+    finger: Finger {{ root: sdh.sdh_finger_21_link tip: sdh.sdh_finger_23_link }}
   }}
   SubConfigurations {{
     wrap: SubConfiguration {{
@@ -72,6 +74,18 @@ hand_{k}: DextrousHand {{
       Values {{
         sdh.sdh_thumb_2_joint: JointValue {{ open: -0.9854 rad close: 0.0 rad }}
         sdh.sdh_thumb_3_joint: JointValue {{ open: 0 deg close: 60 deg }}
+        sdh.sdh_knuckle_joint: JointValue {{ open: 0 deg close: 0 deg }}
+        sdh.sdh_finger_12_joint: JointValue {{ open: -0.9854 rad close: 0.0 rad }}
+        sdh.sdh_finger_13_joint: JointValue {{ open: 0 deg close: 60 deg }}
+      }}
+    }}
+    hook: SubConfiguration {{
+      semantics: taxonomy_{k}.support.hook
+      task_frame: {{base_{k}}}
+      VirtualFingerMap {{ VF1: [finger] }}
+      Values {{
+        sdh.sdh_finger_22_joint: JointValue {{ open: -30 deg close: 50 deg }}
+        sdh.sdh_finger_23_joint: JointValue {{ open: 0 deg close: 70 deg }}
       }}
     }}
   }}
@@ -90,7 +104,7 @@ prototype_{k}: GraspPrototype {{
     t: GraspTemplate {{
       Strategies {{
         GraspStrategy {{ role: Main task: task_{k}.carry configuration: taxonomy_{k}.power.wrap }}
-        GraspStrategy {{ role: Auxiliary task: task_{k}.spray configuration: taxonomy_{k}.power.wrap }}
+        GraspStrategy {{ role: Auxiliary task: task_{k}.spray configuration: taxonomy_{k}.support.hook }}
       }}
       Approach {{ sampler: sampler_{k} frame: {{base_{k}}} }}
     }}

@@ -11,18 +11,25 @@ FCL conventions on this python-fcl (0.7.0.x), pinned by
 
 * Contact normals point from o1 to o2 for shape-shape, mesh-mesh and
   mesh-shape, but from o2 to o1 for shape-mesh (o1 a primitive, o2 a mesh).
-  Shape-mesh pairs are therefore queried mesh-first and the result reversed.
-* Distance nearest points are in world coordinates for shape-shape and
-  mesh-mesh, but in each object's LOCAL frame for mesh-shape pairs (and
-  swapped as well for shape-mesh).  They are mapped back to world here.
-* Unsigned distance of overlapping primitives is -1 (with nearest points at
-  the origin); of overlapping meshes 0.  ``distance`` returns 0.0 for both.
+* Distance nearest points are in world coordinates and in (o1, o2) order for
+  shape-shape, mesh-mesh and mesh-shape pairs, except that mesh-sphere
+  points are each in their own object's LOCAL frame.  Shape-mesh pairs
+  return the same points in swapped order (o2's point first).
+* On overlap the unsigned distance is -1 for primitive pairs and for meshes
+  against boxes, cylinders and cones, 0 for mesh-mesh, and for mesh-sphere
+  an unreliable value near 0 of either sign (sometimes a denormal such as
+  3e-322, which looks uninitialised).  Nearest points are then meaningless.
 * Contacts involving a mesh are reported per intersecting triangle: their
   positions are triangle overlap points and their depths are unreliable
-  (sphere-mesh depths even come out negative).  ``Contacts.exact`` is False
-  for such pairs; only their normals should be trusted.
+  (sphere-mesh depths even come out negative).
 * A mesh is a surface, not a solid: a body entirely inside a closed mesh
   neither collides with it nor is at distance 0.
+
+So here: shape-mesh pairs are always queried mesh-first and the result
+reversed; mesh-sphere points are mapped to the world; pairs with a mesh are
+tested for collision before a distance query; ``distance`` is never
+negative (0.0 on overlap, for every pair); ``Contacts.exact`` is False when a
+mesh is involved, and then only the contact normals should be trusted.
 """
 
 from __future__ import annotations
@@ -35,7 +42,6 @@ import numpy as np
 
 Kind = Literal["box", "sphere", "cylinder", "cone", "mesh"]
 
-_PRIMITIVES = frozenset({"box", "sphere", "cylinder", "cone"})
 # Contacts whose normal is shorter than this carry no direction (FCL reports
 # such contacts for touching, coplanar mesh faces) and are dropped.
 _MIN_NORMAL_LENGTH = 0.5
@@ -47,7 +53,8 @@ class Geometry:
     """Collision geometry in its local frame.
 
     ``dimensions`` are, in metres: box (x, y, z) side lengths; sphere
-    (radius,); cylinder and cone (radius, length); mesh () (see vertices).
+    (radius,); cylinder and cone (radius, length); mesh () (its vertices
+    live only in the BVH).
     """
 
     kind: Kind
@@ -134,7 +141,7 @@ def mesh(vertices: np.ndarray, faces: np.ndarray) -> Geometry:
     if not np.all(np.isfinite(v)):
         raise ValueError("vertices contain non-finite values")
     if f.ndim != 2 or f.shape[1] != 3 or f.shape[0] < 1 or not np.issubdtype(f.dtype, np.integer):
-        raise ValueError(f"faces must be an integer array of shape (k >= 1, 3), got {f.shape} {f.dtype}")
+        raise ValueError(f"faces must be integers of shape (k >= 1, 3), got {f.shape} {f.dtype}")
     if f.min() < 0 or f.max() >= v.shape[0]:
         raise ValueError("faces index vertices that do not exist")
     model = fcl.BVHModel()
@@ -159,21 +166,21 @@ def collide(a: CollisionObject, b: CollisionObject) -> bool:
 
 
 def distance(a: CollisionObject, b: CollisionObject) -> float:
-    """Separation of a and b in metres, >= 0; 0.0 whenever they overlap
-    (never negative, for every pair type)."""
-    d = fcl.distance(a._fcl, b._fcl, fcl.DistanceRequest(), fcl.DistanceResult())
-    return max(float(d), 0.0)
+    """Separation of a and b in metres, >= 0; 0.0 whenever they touch or
+    overlap (never negative, for every pair type)."""
+    return nearest_points(a, b).distance
 
 
 def nearest_points(a: CollisionObject, b: CollisionObject) -> NearestPoints:
     """Distance and closest surface points of a and b in world coordinates."""
+    if (a.geometry.is_mesh or b.geometry.is_mesh) and collide(a, b):
+        return _overlap()  # FCL's mesh distance is unreliable on overlap
     swap = _is_shape_mesh(a, b)
     first, second = (b, a) if swap else (a, b)
     d, p_first, p_second = _fcl_nearest_points(first, second)
     if d <= 0.0:
-        return NearestPoints(0.0, None, None, "objects overlap: nearest points are undefined")
-    if first.geometry.is_mesh != second.geometry.is_mesh:
-        # Mesh-shape distance reports each point in its own object's frame.
+        return _overlap()
+    if first.geometry.is_mesh and second.geometry.kind == "sphere":
         p_first, p_second = _to_world(first.pose, p_first), _to_world(second.pose, p_second)
     point_a, point_b = (p_second, p_first) if swap else (p_first, p_second)
     return NearestPoints(d, point_a, point_b)
@@ -221,6 +228,10 @@ def _fcl_nearest_points(o1: CollisionObject,
     d = float(fcl.distance(o1._fcl, o2._fcl, request, result))
     p1, p2 = (np.asarray(p, dtype=float) for p in result.nearest_points)
     return d, p1, p2
+
+
+def _overlap() -> NearestPoints:
+    return NearestPoints(0.0, None, None, "objects overlap: nearest points are undefined")
 
 
 def _is_shape_mesh(a: CollisionObject, b: CollisionObject) -> bool:

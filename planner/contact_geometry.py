@@ -44,11 +44,13 @@ def sphere_surface(radius: float, queries: np.ndarray) -> SurfacePoints:
     r = _positive(radius, "radius")
     length = np.linalg.norm(q, axis=1)
     centre = length < _ON_SURFACE * r
-    outward = np.where(centre[:, None], (0.0, 0.0, 1.0), q / np.where(centre, 1.0, length)[:, None])
+    safe = np.where(centre, 1.0, length)[:, None]
+    outward = np.where(centre[:, None], (0.0, 0.0, 1.0), q / safe)  # any normal at the centre
     return SurfacePoints(r * outward, -outward, length - r)
 
 
-def box_surface(size: tuple[float, float, float] | np.ndarray, queries: np.ndarray) -> SurfacePoints:
+def box_surface(size: tuple[float, float, float] | np.ndarray,
+                queries: np.ndarray) -> SurfacePoints:
     """Closest points on a box with side lengths ``size`` (3,) for (n, 3)
     local queries."""
     q = _queries(queries)

@@ -220,8 +220,9 @@ def test_world_frame_results_follow_the_pose(kind):
     q_world = q_local @ pose[:3, :3].T + pose[:3, 3]
     local = local_surface(q_local)
     world = cg.primitive_surface(kind, dimensions, pose, q_world)
-    np.testing.assert_allclose(world.points, local.points @ pose[:3, :3].T + pose[:3, 3], atol=1e-12)
-    np.testing.assert_allclose(world.inward_normals, local.inward_normals @ pose[:3, :3].T, atol=1e-12)
+    rotation, origin = pose[:3, :3], pose[:3, 3]
+    np.testing.assert_allclose(world.points, local.points @ rotation.T + origin, atol=1e-12)
+    np.testing.assert_allclose(world.inward_normals, local.inward_normals @ rotation.T, atol=1e-12)
     np.testing.assert_allclose(world.signed_distances, local.signed_distances, atol=1e-12)
 
 

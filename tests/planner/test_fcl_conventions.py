@@ -198,26 +198,26 @@ def on_ball(shape_point):
     return OFF_SIDE + u / np.linalg.norm(u)
 
 
-@pytest.mark.parametrize("kind_a,kind_b,swapped", [
-    ("box", "sphere", False),
-    ("cylinder", "sphere", False),
-    ("cone", "sphere", False),
-    ("mesh", "box", False),        # mesh-shape: world, except spheres
-    ("mesh", "cylinder", False),
-    ("mesh", "cone", False),
-    ("box", "mesh", True),         # shape-mesh: swapped
-    ("cylinder", "mesh", True),
-    ("cone", "mesh", True),
+@pytest.mark.parametrize("shape_kind,ball_kind,shape_first,swapped", [
+    ("box", "sphere", True, False),
+    ("cylinder", "sphere", True, False),
+    ("cone", "sphere", True, False),
+    ("box", "mesh", False, False),      # mesh-shape: world, except spheres
+    ("cylinder", "mesh", False, False),
+    ("cone", "mesh", False, False),
+    ("box", "mesh", True, True),        # shape-mesh: world, swapped
+    ("cylinder", "mesh", True, True),
+    ("cone", "mesh", True, True),
 ])
-def test_raw_fcl_nearest_points_are_world_for_non_spheres(kind_a, kind_b, swapped):
-    # The non-sphere sits at POSE_A, the (mesh) unit sphere beside it.
-    shape_kind, ball_kind = (kind_b, kind_a) if kind_a == "mesh" and kind_b != "mesh" else (kind_a, kind_b)
+def test_raw_fcl_nearest_points_are_world_for_non_spheres(shape_kind, ball_kind, shape_first,
+                                                          swapped):
+    # The non-sphere sits at POSE_A, a unit sphere (mesh or not) beside it.
     shape = col.collision_object(make(shape_kind), POSE_A)
     ball = col.collision_object(make(ball_kind), POSE_A @ pose(translation=OFF_SIDE))
-    a, b = (shape, ball) if kind_a == shape_kind else (ball, shape)
-    _, p1, p2 = col._fcl_nearest_points(a, b)
-    p_a, p_b = (p2, p1) if swapped else (p1, p2)
-    p_shape, p_ball = (p_a, p_b) if a is shape else (p_b, p_a)
+    o1, o2 = (shape, ball) if shape_first else (ball, shape)
+    _, p1, p2 = col._fcl_nearest_points(o1, o2)
+    point_o1, point_o2 = (p2, p1) if swapped else (p1, p2)
+    p_shape, p_ball = (point_o1, point_o2) if shape_first else (point_o2, point_o1)
     expected = closest_on_shape(shape_kind)
     np.testing.assert_allclose(p_shape, world(POSE_A, expected), atol=MESH_TOLERANCE)
     np.testing.assert_allclose(p_ball, world(POSE_A, on_ball(expected)), atol=MESH_TOLERANCE)
@@ -245,7 +245,7 @@ def test_wrapper_nearest_points_are_world_for_every_pair(kind_a, kind_b, ball_fi
 
 
 @pytest.mark.parametrize("kind_a,kind_b", [p[:2] for p in NEAREST_PAIRS])
-def test_wrapper_nearest_points_are_world(kind_a, kind_b):
+def test_wrapper_nearest_points_of_spheres_are_world(kind_a, kind_b):
     a, b, world_a, world_b = separated_pair(kind_a, kind_b)
     result = col.nearest_points(a, b)
     assert result.reason is None
@@ -273,11 +273,11 @@ def test_raw_sphere_mesh_overlap_distance_is_near_zero_of_either_sign(kind_a, ki
     rng = np.random.default_rng(0)
     values = []
     for seed in range(60):
-        a = col.collision_object(make(kind_a), pose(Rotation.random(random_state=seed).as_matrix()))
+        turn_a, turn_b = (Rotation.random(random_state=s).as_matrix() for s in (seed, 99 + seed))
         u = rng.normal(size=3)
         offset = rng.uniform(0.3, 1.9) * u / np.linalg.norm(u)
-        b = col.collision_object(make(kind_b), pose(Rotation.random(random_state=99 + seed).as_matrix(),
-                                                    offset))
+        a = col.collision_object(make(kind_a), pose(turn_a))
+        b = col.collision_object(make(kind_b), pose(turn_b, offset))
         assert col.collide(a, b)
         values.append(col._fcl_nearest_points(a, b)[0])
     values = np.array(values)
