@@ -14,12 +14,17 @@ def _prototype_parts(analysis, proto: m.PrototypeDecl):
             task if isinstance(task, m.ManipulationTaskDecl) else None)
 
 
-def check_affordances(analysis, extras) -> Iterator[Diagnostic]:
-    """affordance-not-offered: the object offers every affordance its task requires."""
+def _complete_prototypes(analysis):
+    """(prototype, object, task) for every prototype whose object and task resolve."""
     for proto in analysis.decls(m.PrototypeDecl):
         obj, task = _prototype_parts(analysis, proto)
-        if obj is None or task is None:
-            continue
+        if obj is not None and task is not None:
+            yield proto, obj, task
+
+
+def check_affordances(analysis, extras) -> Iterator[Diagnostic]:
+    """affordance-not-offered: the object offers every affordance its task requires."""
+    for proto, obj, task in _complete_prototypes(analysis):
         offered = {id(analysis.target(r)) for r in obj.affordances}
         for ref in task.affordances:
             aff = analysis.target(ref)
@@ -62,10 +67,7 @@ def check_strategies(analysis, extras) -> Iterator[Diagnostic]:
 
 def check_regions(analysis, extras) -> Iterator[Diagnostic]:
     """region-not-on-object: regions used by the task's criteria exist on the object."""
-    for proto in analysis.decls(m.PrototypeDecl):
-        obj, task = _prototype_parts(analysis, proto)
-        if obj is None or task is None:
-            continue
+    for proto, obj, task in _complete_prototypes(analysis):
         regions = {id(analysis.target(r)) for r in obj.regions}
         for prim in task.tasks:
             for criterion in prim.criteria:
