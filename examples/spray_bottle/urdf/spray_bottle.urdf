@@ -67,12 +67,12 @@
   <!-- nozzle: cylinder along +x (rpy rotates the cylinder's z axis onto x); tip at local x=0.015 -->
   <link name="nozzle_link">
     <visual>
-      <origin xyz="0.0075 0 0" rpy="0 1.5708 0"/>
+      <origin xyz="0.0075 0 0" rpy="0 1.570796327 0"/>
       <geometry><cylinder radius="0.006" length="0.015"/></geometry>
       <material name="nozzle"/>
     </visual>
     <collision>
-      <origin xyz="0.0075 0 0" rpy="0 1.5708 0"/>
+      <origin xyz="0.0075 0 0" rpy="0 1.570796327 0"/>
       <geometry><cylinder radius="0.006" length="0.015"/></geometry>
     </collision>
     <inertial>

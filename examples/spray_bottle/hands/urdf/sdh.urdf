@@ -5,7 +5,8 @@
   base_link origin = centre of the wrist flange; +z = approach direction (palm normal);
   thumb at -x, finger 1 at (+x, +y), finger 2 at (+x, -y) on a circle of radius 0.038 m.
   All link frames are parallel to base_link at the zero configuration.
-  Sign convention: every proximal/distal joint flexes toward the palm axis for positive values.
+  Sign convention: every proximal/distal joint flexes its digit inward (toward the opposing digits)
+  for positive values, extends it outward for negative values.
   Collision = visual, primitives only. See examples/URDF_NOTES.md.
 -->
 <robot name="sdh">
@@ -76,7 +77,7 @@
       <inertia ixx="2.9167e-06" ixy="0" ixz="0" iyy="2.9167e-06" iyz="0" izz="2.5000e-06"/>
     </inertial>
   </link>
-  <!-- thumb proximal joint: + flexes toward the palm axis -->
+  <!-- thumb proximal joint: + flexes toward the opposing digit(s) (inward, toward the palm centre line) -->
   <joint name="sdh_thumb_2_joint" type="revolute">
     <parent link="sdh_thumb_1_link"/>
     <child link="sdh_thumb_2_link"/>
@@ -101,7 +102,7 @@
       <inertia ixx="1.1823e-04" ixy="0" ixz="0" iyy="1.1823e-04" iyz="0" izz="1.2000e-05"/>
     </inertial>
   </link>
-  <!-- thumb distal joint: + flexes toward the palm axis -->
+  <!-- thumb distal joint: + flexes toward the opposing digit(s) (inward) -->
   <joint name="sdh_thumb_3_joint" type="revolute">
     <parent link="sdh_thumb_2_link"/>
     <child link="sdh_thumb_3_link"/>
@@ -151,7 +152,7 @@
       <inertia ixx="2.9167e-06" ixy="0" ixz="0" iyy="2.9167e-06" iyz="0" izz="2.5000e-06"/>
     </inertial>
   </link>
-  <!-- finger 1 proximal joint: + flexes toward the palm axis -->
+  <!-- finger 1 proximal joint: + flexes toward the opposing digit(s) (inward, toward the palm centre line) -->
   <joint name="sdh_finger_12_joint" type="revolute">
     <parent link="sdh_finger_11_link"/>
     <child link="sdh_finger_12_link"/>
@@ -176,7 +177,7 @@
       <inertia ixx="1.1823e-04" ixy="0" ixz="0" iyy="1.1823e-04" iyz="0" izz="1.2000e-05"/>
     </inertial>
   </link>
-  <!-- finger 1 distal joint: + flexes toward the palm axis -->
+  <!-- finger 1 distal joint: + flexes toward the opposing digit(s) (inward) -->
   <joint name="sdh_finger_13_joint" type="revolute">
     <parent link="sdh_finger_12_link"/>
     <child link="sdh_finger_13_link"/>
@@ -227,7 +228,7 @@
       <inertia ixx="2.9167e-06" ixy="0" ixz="0" iyy="2.9167e-06" iyz="0" izz="2.5000e-06"/>
     </inertial>
   </link>
-  <!-- finger 2 proximal joint: + flexes toward the palm axis -->
+  <!-- finger 2 proximal joint: + flexes toward the opposing digit(s) (inward, toward the palm centre line) -->
   <joint name="sdh_finger_22_joint" type="revolute">
     <parent link="sdh_finger_21_link"/>
     <child link="sdh_finger_22_link"/>
@@ -252,7 +253,7 @@
       <inertia ixx="1.1823e-04" ixy="0" ixz="0" iyy="1.1823e-04" iyz="0" izz="1.2000e-05"/>
     </inertial>
   </link>
-  <!-- finger 2 distal joint: + flexes toward the palm axis -->
+  <!-- finger 2 distal joint: + flexes toward the opposing digit(s) (inward) -->
   <joint name="sdh_finger_23_joint" type="revolute">
     <parent link="sdh_finger_22_link"/>
     <child link="sdh_finger_23_link"/>
