@@ -48,6 +48,8 @@ def check_strategies(analysis, extras) -> Iterator[Diagnostic]:
                             tuple(Related(s.span, "a Main strategy") for s in mains[:1]))
             if task is None:
                 continue
+            if any(s.task is not None and analysis.target(s.task) is None for s in template.strategies):
+                continue   # an unresolved strategy task is reported already; do not guess
             covered = set()
             for s in template.strategies:
                 prim = analysis.target(s.task)

@@ -99,7 +99,10 @@ def check_feasibility(analysis, extras) -> Iterator[Diagnostic]:
         if result is None:
             continue
         store[spec.qname] = result
-        if not result.choices:
+        proto = analysis.target(spec.prototype)
+        unresolved = any(s.configuration is not None and analysis.target(s.configuration) is None
+                         for t in proto.templates for s in t.strategies)
+        if not result.choices and not unresolved:   # an unresolved grasp is reported already
             hand = analysis.target(spec.manipulator)
             why = "; ".join(result.reasons) or "the prototype has no grasp template"
             yield error("hand-cannot-perform-task", f"'{hand.name}' cannot perform the task of "

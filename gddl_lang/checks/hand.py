@@ -132,6 +132,8 @@ def check_subconfiguration_poses(analysis, extras) -> Iterator[Diagnostic]:
             if not isinstance(pose, m.PoseDecl):
                 continue
             reference = analysis.target(pose.reference.frame)
+            if base is None and hand.origin is not None:
+                continue   # the base frame is misspelt: reported as unresolved already
             if base is None:
                 yield error("subconfiguration-pose-frame", f"subconfiguration '{sc.name}' has a pose, but hand "
                             f"'{hand.name}' names no base frame (KinematicAnnotation {{ origin: {{...}} }})",

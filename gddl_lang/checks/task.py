@@ -34,7 +34,7 @@ def check_taxonomies(analysis, extras) -> Iterator[Diagnostic]:
             item = stack.pop(0)
             if not isinstance(item, m.CategoryDecl):
                 continue
-            if item.name in seen:
+            if item.name in seen and seen[item.name].qname != item.qname:   # siblings: duplicate-declaration
                 yield Diagnostic("duplicate-category", f"taxonomy '{taxonomy.name}' has two categories named "
                                  f"'{item.name}'", item.name_span,
                                  related=(Related(seen[item.name].name_span, "the other category"),))
