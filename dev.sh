@@ -12,6 +12,14 @@ setup_python() {
   .venv/bin/python -m pip install -q -e ".[test]"
 }
 
+setup_editors() {
+  # The editor tests drive a real Neovim; install Debian's when it is missing.
+  if ! command -v nvim >/dev/null 2>&1 && [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
+    apt-get update -qq >/dev/null && apt-get install -y -qq neovim >/dev/null
+  fi
+  (cd vscode-extension && npm ci --no-audit --no-fund --loglevel=error)
+}
+
 case "${1:-}" in
   run)
     setup_python
@@ -19,7 +27,11 @@ case "${1:-}" in
     ;;
   test)
     setup_python
+    setup_editors
     .venv/bin/python -m pytest -q
+    (cd vscode-extension && npm test)
+    bash editors/vim/test/syntax_test.sh
+    bash editors/vim/test/lsp_test.sh
     ;;
   *)
     echo "usage: ./dev.sh run|test" >&2; exit 2 ;;

@@ -16,7 +16,7 @@ const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 export const keywords = {
   elementTypes: [
     'Dimension', 'Unit', 'ScaledUnit',
-    'Point', 'OrientationFrame', 'Frame', 'Body', 'Pose',
+    'Point', 'OrientationFrame', 'Frame', 'Body', 'Pose', 'Force', 'Torque', 'Wrench',
     'PositionVector', 'RollPitchYawAngle', 'Quaternion',
     'ForceVector', 'TorqueVector', 'AccelerationVector',
     'Affordance', 'RealRegion', 'MarkerRegion', 'VirtualLink', 'Object',
@@ -47,7 +47,7 @@ export const keywords = {
     'name', 'dimension', 'documentation', 'base', 'scale', 'description',
     'kinematics', 'offered_affordances', 'regions', 'frames', 'transformations',
     'origin', 'orientation', 'link', 'body', 'shape', 'material', 'materials', 'coefficient',
-    'required_affordances', 'type', 'task_frame', 'motion', 'direction', 'joint',
+    'required_affordances', 'type', 'task_frame', 'motion', 'wrenches', 'direction', 'joint',
     'tool_frame', 'gravity', 'id', 'virtual_fingers', 'author', 'image',
     'grasp_taxonomy', 'links', 'root', 'tip', 'semantics', 'pose', 'open', 'close',
     'position_sampler', 'plane', 'v', 'w', 'radius', 'height', 'azimuth',
@@ -114,19 +114,31 @@ export const scopes = {
 
 // ---- regex building blocks (Oniguruma syntax) ----------------------------------------
 const alt = (words) => `(?:${words.join('|')})`;
-const IDENT = String.raw`[A-Za-z_][A-Za-z0-9_]*`;
-const LOWER = String.raw`[a-z_][A-Za-z0-9_]*`;
-const CAMEL = String.raw`[A-Z][A-Za-z0-9_]*`;
+// Names are Unicode: a letter or `_`, then letters, digits and `_` (`µm` is a unit).
+const IDENT = String.raw`[\p{L}_][\p{L}\p{N}_]*`;
+const LOWER = String.raw`[\p{Ll}_][\p{L}\p{N}_]*`;
+const CAMEL = String.raw`\p{Lu}[\p{L}\p{N}_]*`;
 /** Not inside an identifier or a dotted name. */
-const START = String.raw`(?<![A-Za-z0-9_.])`;
+const START = String.raw`(?<![\p{L}\p{N}_.])`;
 /** Not followed by more identifier characters or a dot. */
-const STOP = String.raw`(?![A-Za-z0-9_.])`;
+const STOP = String.raw`(?![\p{L}\p{N}_.])`;
+/**
+ * The name inside `{...}` or `[...]` (spaces allowed around it). The criteria are
+ * excluded so that a compact block `Evaluation {ForceClosure}` is not a frame.
+ */
+const BRACKETED = `[ \\t]*(?!${alt(keywords.criteria)}\\b)(${IDENT})[ \\t]*`;
 const QUALIFIED = `${IDENT}(?:\\.${IDENT})+`;
-const NUMBER = String.raw`-?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?`;
-const UNIT_FACTOR = String.raw`[A-Za-z_\x{00B5}\x{00B0}][A-Za-z0-9_]*(?:\^-?[0-9]+)?`;
+const NUMBER = String.raw`[-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?`;
+const UNIT_FACTOR = String.raw`${IDENT}(?:\^[-+]?[0-9]+)?`;
 // Atomic group: a unit is the whole dotted chain or nothing (no backtracking into a key).
-const UNIT = `(?>${UNIT_FACTOR}(?:\\.${UNIT_FACTOR})*)(?![A-Za-z0-9_.^])(?!\\s*[:=])`;
+const UNIT = `(?>${UNIT_FACTOR}(?:\\.${UNIT_FACTOR})*)(?![\\p{L}\\p{N}_.^])(?!\\s*[:=])`;
 const TYPES = alt(keywords.elementTypes);
+/**
+ * A line that starts with `name:` / `{f}:` / `[o]:` cannot be inside an argument list
+ * or a list, so an unclosed `(` or `[` ends there instead of running to the end of
+ * the file (the parser recovers at the same place).
+ */
+const NEXT_DECLARATION = `(?=^\\s*(?:${IDENT}(?:\\.${IDENT})*|\\{[^}]*\\}|\\[[^\\]]*\\])\\s*[:=])`;
 
 const accessorPatterns = [
   { match: '\\.', name: scopes.accessor },
@@ -135,11 +147,11 @@ const accessorPatterns = [
 
 function frameMatch(nameScope) {
   return {
-    match: `(\\{)(${LOWER})(\\})`,
+    match: `((\\{)${BRACKETED}(\\}))`,
     captures: {
-      1: { name: `${nameScope} ${scopes.frameBegin}` },
-      2: { name: nameScope },
-      3: { name: `${nameScope} ${scopes.frameEnd}` },
+      1: { name: nameScope },
+      2: { name: scopes.frameBegin },
+      4: { name: scopes.frameEnd },
     },
   };
 }
@@ -235,25 +247,25 @@ export function buildGrammar() {
 
     'frame-declaration': {
       name: scopes.metaDeclaration,
-      match: `(\\{)(${LOWER})(\\})\\s*(?:(:)|(=))`,
+      match: `((\\{)${BRACKETED}(\\}))\\s*(?:(:)|(=))`,
       captures: {
-        1: { name: `${scopes.declaration} ${scopes.frame} ${scopes.frameBegin}` },
-        2: { name: `${scopes.declaration} ${scopes.frame}` },
-        3: { name: `${scopes.declaration} ${scopes.frame} ${scopes.frameEnd}` },
-        4: { name: scopes.colon },
-        5: { name: scopes.assign },
+        1: { name: `${scopes.declaration} ${scopes.frame}` },
+        2: { name: scopes.frameBegin },
+        4: { name: scopes.frameEnd },
+        5: { name: scopes.colon },
+        6: { name: scopes.assign },
       },
     },
 
     'orientation-declaration': {
       name: scopes.metaDeclaration,
-      match: `(\\[)\\s*(${LOWER})\\s*(\\])\\s*(?:(:)|(=))`,
+      match: `((\\[)${BRACKETED}(\\]))\\s*(?:(:)|(=))`,
       captures: {
-        1: { name: `${scopes.declaration} ${scopes.orientation} ${scopes.orientationBegin}` },
-        2: { name: `${scopes.declaration} ${scopes.orientation}` },
-        3: { name: `${scopes.declaration} ${scopes.orientation} ${scopes.orientationEnd}` },
-        4: { name: scopes.colon },
-        5: { name: scopes.assign },
+        1: { name: `${scopes.declaration} ${scopes.orientation}` },
+        2: { name: scopes.orientationBegin },
+        4: { name: scopes.orientationEnd },
+        5: { name: scopes.colon },
+        6: { name: scopes.assign },
       },
     },
 
@@ -267,25 +279,25 @@ export function buildGrammar() {
       },
     },
 
-    // `[name]` as a reference: a single lower_snake identifier, no comma.
+    // `[name]` as a reference: a single identifier, no comma.
     'orientation-reference': {
-      match: `(\\[)\\s*(${LOWER})\\s*(\\])`,
+      match: `((\\[)${BRACKETED}(\\]))`,
       captures: {
-        1: { name: `${scopes.orientation} ${scopes.orientationBegin}` },
-        2: { name: scopes.orientation },
-        3: { name: `${scopes.orientation} ${scopes.orientationEnd}` },
+        1: { name: scopes.orientation },
+        2: { name: scopes.orientationBegin },
+        4: { name: scopes.orientationEnd },
       },
     },
 
     // `orientation: [o]` (a field whose name says it holds an orientation frame).
     'orientation-field': {
-      match: `${START}([a-z0-9_]*orientation[a-z0-9_]*)\\s*(:)\\s*(\\[)\\s*(${LOWER})\\s*(\\])`,
+      match: `${START}([\\p{L}\\p{N}_]*orientation[\\p{L}\\p{N}_]*)\\s*(:)\\s*((\\[)${BRACKETED}(\\]))`,
       captures: {
         1: { name: scopes.field },
         2: { name: scopes.colon },
-        3: { name: `${scopes.orientation} ${scopes.orientationBegin}` },
-        4: { name: scopes.orientation },
-        5: { name: `${scopes.orientation} ${scopes.orientationEnd}` },
+        3: { name: scopes.orientation },
+        4: { name: scopes.orientationBegin },
+        6: { name: scopes.orientationEnd },
       },
     },
 
@@ -385,7 +397,7 @@ export function buildGrammar() {
     arguments: {
       name: scopes.metaArgs,
       begin: '\\(',
-      end: '\\)',
+      end: `\\)|${NEXT_DECLARATION}`,
       beginCaptures: { 0: { name: scopes.argsBegin } },
       endCaptures: { 0: { name: scopes.argsEnd } },
       patterns: [{ include: '#comments' }, { include: '#orientation-reference' }, { include: '#values' }],
@@ -394,7 +406,7 @@ export function buildGrammar() {
     list: {
       name: scopes.metaList,
       begin: '\\[',
-      end: '\\]',
+      end: `\\]|${NEXT_DECLARATION}`,
       beginCaptures: { 0: { name: scopes.listBegin } },
       endCaptures: { 0: { name: scopes.listEnd } },
       patterns: [{ include: '#comments' }, { include: '#values' }],

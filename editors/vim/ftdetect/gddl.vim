@@ -1,0 +1,2 @@
+" GDDL (Grasp Domain Definition Language) files.
+autocmd BufRead,BufNewFile *.gddl setfiletype gddl

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Checks that require('gddl.lsp').setup() starts and attaches a language server in
+# Neovim (a fake server in Python stands in for gddl-lsp). Exits non-zero on failure
+# or when nvim is not installed.
+set -u
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+command -v nvim >/dev/null 2>&1 || { echo "lsp_test: nvim not installed"; exit 1; }
+python="${GDDL_PYTHON:-$(command -v python3 || command -v python)}"
+out="$(mktemp)"
+record="$(mktemp)"
+GDDL_VIM_TEST_OUT="$out" GDDL_FAKE_LSP_RECORD="$record" GDDL_PYTHON="$python" \
+  timeout 120 nvim --headless -u NONE -i NONE -n -c "luafile $here/lsp_test.lua" </dev/null >/dev/null 2>&1
+rc=$?
+echo "== $(nvim --version | head -n 1)"
+status=0
+if [ ! -s "$out" ]; then
+  echo "lsp_test: nvim exited with $rc and wrote no results"
+  status=1
+else
+  grep '^not ok' "$out" || true
+  summary="$(tail -n 1 "$out")"
+  echo "lsp: $summary"
+  if [ "$rc" -ne 0 ] || ! grep -q ' 0 failed$' <<<"$summary"; then status=1; fi
+fi
+rm -f "$out" "$record"
+exit "$status"

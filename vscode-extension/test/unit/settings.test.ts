@@ -1,0 +1,152 @@
+import assert from 'node:assert/strict';
+import { describe, it } from 'node:test';
+
+import {
+  affectsServerProcess,
+  DEFAULT_SETTINGS,
+  initializationOptions,
+  lookup,
+  parseCommand,
+  readSettings,
+  settingsFromObject,
+  shapeConfigurationResult,
+  splitCommandLine,
+} from '../../src/settings';
+
+const getterOf = (values: Record<string, unknown>) => (key: string) => values[key];
+
+describe('readSettings', () => {
+  it('gives the documented defaults when nothing is set', () => {
+    const { settings, problems } = readSettings(() => undefined);
+    assert.deepEqual(settings, {
+      server: { command: null, pythonPath: null },
+      trace: { server: 'off' },
+      plan: { samples: 200, seed: 0 },
+      diagnostics: { debounceMs: 300 },
+    });
+    assert.deepEqual(problems, []);
+  });
+
+  it('passes valid values through', () => {
+    const { settings, problems } = readSettings(
+      getterOf({
+        'server.command': ['/x/gddl-lsp', '--stdio'],
+        'server.pythonPath': ' /usr/bin/python3 ',
+        'trace.server': 'verbose',
+        'plan.samples': 50,
+        'plan.seed': 42,
+        'diagnostics.debounceMs': 0,
+      }),
+    );
+    assert.deepEqual(settings, {
+      server: { command: ['/x/gddl-lsp', '--stdio'], pythonPath: '/usr/bin/python3' },
+      trace: { server: 'verbose' },
+      plan: { samples: 50, seed: 42 },
+      diagnostics: { debounceMs: 0 },
+    });
+    assert.deepEqual(problems, []);
+  });
+
+  it('replaces invalid values and says why', () => {
+    const { settings, problems } = readSettings(
+      getterOf({
+        'server.command': 42,
+        'server.pythonPath': ['python'],
+        'trace.server': 'loud',
+        'plan.samples': 0,
+        'plan.seed': 1.5,
+        'diagnostics.debounceMs': 'soon',
+      }),
+    );
+    assert.equal(settings.server.command, null);
+    assert.equal(settings.server.pythonPath, null);
+    assert.equal(settings.trace.server, 'off');
+    assert.equal(settings.plan.samples, 1, 'clamped to the minimum');
+    assert.equal(settings.plan.seed, 0);
+    assert.equal(settings.diagnostics.debounceMs, 300);
+    assert.equal(problems.length, 6);
+    assert.ok(problems.some((p) => p.includes('gddl.plan.samples')));
+  });
+
+  it('clamps to the maximum and accepts numeric strings', () => {
+    const { settings } = readSettings(getterOf({ 'plan.samples': 10_000_000, 'plan.seed': '7', 'diagnostics.debounceMs': 99_999 }));
+    assert.equal(settings.plan.samples, 100_000);
+    assert.equal(settings.plan.seed, 7);
+    assert.equal(settings.diagnostics.debounceMs, 10_000);
+  });
+
+  it('treats blank strings as unset', () => {
+    const { settings } = readSettings(getterOf({ 'server.command': '   ', 'server.pythonPath': '' }));
+    assert.equal(settings.server.command, null);
+    assert.equal(settings.server.pythonPath, null);
+  });
+});
+
+describe('command lines', () => {
+  it('splits a string command', () => {
+    assert.deepEqual(parseCommand('gddl-lsp --stdio').command, ['gddl-lsp', '--stdio']);
+    assert.deepEqual(parseCommand(['python', '-m', 'server', '--stdio']).command, ['python', '-m', 'server', '--stdio']);
+    assert.equal(parseCommand([]).command, null);
+    assert.equal(parseCommand(['', '--stdio']).command, null);
+    assert.ok(parseCommand(['a', 3]).problem);
+  });
+
+  it('honours quotes and keeps Windows backslashes', () => {
+    assert.deepEqual(splitCommandLine('"/opt/my tools/gddl-lsp" --stdio'), ['/opt/my tools/gddl-lsp', '--stdio']);
+    assert.deepEqual(splitCommandLine("'/a b/c' x"), ['/a b/c', 'x']);
+    assert.deepEqual(splitCommandLine('"C:\\Program Files\\gddl\\gddl-lsp.exe" --stdio'), [
+      'C:\\Program Files\\gddl\\gddl-lsp.exe',
+      '--stdio',
+    ]);
+    assert.deepEqual(splitCommandLine('C:\\tools\\gddl-lsp.exe'), ['C:\\tools\\gddl-lsp.exe']);
+    assert.deepEqual(splitCommandLine('a\\ b "say \\"hi\\"" ""'), ['a b', 'say "hi"', '']);
+    assert.deepEqual(splitCommandLine('  a \t b  '), ['a', 'b']);
+  });
+});
+
+describe('what the server receives', () => {
+  it('initializationOptions is the normalized section as plain JSON', () => {
+    const options = initializationOptions(DEFAULT_SETTINGS);
+    assert.deepEqual(options, DEFAULT_SETTINGS);
+    assert.notEqual(options, DEFAULT_SETTINGS);
+    assert.equal(JSON.stringify(options), JSON.stringify(DEFAULT_SETTINGS));
+  });
+
+  it('shapes the answer to workspace/configuration for gddl sections only', () => {
+    const items = [{ section: 'gddl' }, { section: 'gddl.plan' }, { section: 'gddl.plan.samples' }, { section: 'editor' }, {}];
+    const results = [
+      { plan: { samples: -3 }, trace: { server: 'messages' } },
+      { samples: 12, seed: 'x' },
+      0,
+      { tabSize: 4 },
+      null,
+    ];
+    const shaped = shapeConfigurationResult(items, results);
+    assert.deepEqual(shaped[0], {
+      server: { command: null, pythonPath: null },
+      trace: { server: 'messages' },
+      plan: { samples: 1, seed: 0 },
+      diagnostics: { debounceMs: 300 },
+    });
+    assert.deepEqual(shaped[1], { samples: 12, seed: 0 });
+    assert.equal(shaped[2], 1);
+    assert.deepEqual(shaped[3], { tabSize: 4 });
+    assert.equal(shaped[4], null);
+  });
+
+  it('passes unknown gddl keys through', () => {
+    assert.deepEqual(shapeConfigurationResult([{ section: 'gddl.experimental' }], [{ a: 1 }]), [{ a: 1 }]);
+  });
+
+  it('settingsFromObject and lookup', () => {
+    assert.equal(settingsFromObject({ plan: { seed: 9 } }).plan.seed, 9);
+    assert.equal(lookup({ a: { b: 2 } }, 'a.b'), 2);
+    assert.equal(lookup({ a: 1 }, 'a.b'), undefined);
+    assert.equal(lookup(null, 'a'), undefined);
+  });
+
+  it('only gddl.server changes need a new process', () => {
+    assert.equal(affectsServerProcess((s) => s === 'gddl.server'), true);
+    assert.equal(affectsServerProcess((s) => s === 'gddl.plan'), false);
+  });
+});
