@@ -4,6 +4,7 @@ becomes one `internal-error` diagnostic.
 """
 from __future__ import annotations
 
+import dataclasses
 import os
 import traceback
 from dataclasses import dataclass, field
@@ -13,12 +14,10 @@ from types import MappingProxyType
 from typing import Callable, Iterable, Iterator, Mapping, Sequence, TypeVar
 
 from . import model as m
-from .binder import STDLIB_NAMESPACE, Binder, Symbol, SymbolIndex, file_scope
-from .diagnostics import ERROR, Diagnostic, Related
-from .evaluate import UnitEvaluator, evaluate
+from .binder import Symbol, SymbolIndex
+from .diagnostics import ERROR, Diagnostic
 from .source import FileSyntax, parse_file
 from .span import Span
-from .urdf import load as load_urdf
 
 STDLIB_PATH = str(Path(__file__).with_name("stdlib") / "units.gddl")
 T = TypeVar("T", bound=m.Decl)
@@ -37,6 +36,8 @@ class Analysis:
     diagnostics: tuple[Diagnostic, ...]
     timings: Mapping[str, float] = field(default_factory=dict)
     extras: Mapping[str, object] = field(default_factory=dict)   # results of checks (e.g. feasibility)
+    by_path: Mapping[str, tuple[Diagnostic, ...]] = field(default_factory=dict)
+    scope: frozenset[str] | None = None     # when set, decls() yields only these files' declarations
 
     def target(self, ref: m.Ref | None) -> m.Decl | None:
         sym = self.resolved.get(ref) if ref is not None else None
@@ -52,7 +53,7 @@ class Analysis:
 
     def decls(self, cls: type[T], include_stdlib: bool = False) -> Iterator[T]:
         for path, fs in self.files.items():
-            if path == STDLIB_PATH and not include_stdlib:
+            if path == STDLIB_PATH and not include_stdlib or self.scope is not None and path not in self.scope:
                 continue
             for _, decl in fs.decls:
                 if isinstance(decl, cls):
@@ -65,7 +66,7 @@ class Analysis:
         return None
 
     def diagnostics_for(self, path: str) -> list[Diagnostic]:
-        return [d for d in self.diagnostics if d.span.path == path]
+        return list(self.by_path.get(path, ()))
 
     @property
     def errors(self) -> list[Diagnostic]:
@@ -136,8 +137,10 @@ def parse_sources(paths: Sequence[str], overlays: Mapping[str, str] | None = Non
 def analyze(roots: Sequence[str | os.PathLike] = (), overlays: Mapping[str, str] | None = None,
             files: Sequence[FileSyntax] | None = None, run_checks: bool = True,
             cache: dict | None = None) -> Analysis:
-    """Analyse the workspace under `roots` (plus any overlay paths), or given parsed files."""
+    """Analyse the workspace under `roots` (plus any overlay paths), or given parsed files:
+    a `Workspace` built in one update."""
     import time
+    from .workspace import Workspace
     t0 = time.perf_counter()
     diags: list[Diagnostic] = []
     if files is None:
@@ -146,86 +149,21 @@ def analyze(roots: Sequence[str | os.PathLike] = (), overlays: Mapping[str, str]
     else:
         parsed = list(files)
     t1 = time.perf_counter()
-    all_files = [stdlib()] + [f for f in parsed if f.path != STDLIB_PATH]
-    for fs in all_files:
-        diags.extend(fs.diagnostics)
-    index = SymbolIndex()
-    robots: dict[str, m.UrdfRobot] = {}
-    for fs in all_files:
-        guarded("indexing", fs.path, diags, lambda fs=fs: _index_file(fs, index, robots))
-    for first, second in index.duplicates:
-        diags.append(Diagnostic(
-            "duplicate-declaration", f"'{second.qname}' is declared more than once",
-            second.element.name_span, related=(Related(first.element.name_span, "first declared here"),)))
-    binder = Binder(index)
-    resolved: dict[m.Ref, Symbol] = {}
-    for fs in all_files:
-        guarded("name resolution", fs.path, diags, lambda fs=fs: _bind_file(fs, binder, resolved))
-    t2 = time.perf_counter()
-    values: dict[m.Quantity, object] = {}
-    std_units = {d.name: d for ns, d in stdlib().decls if d.kind == "unit"}
-    evaluator = UnitEvaluator(lambda r: resolved[r].element if r in resolved else None, std_units)
-    for fs in all_files:
-        guarded("unit evaluation", fs.path, diags, lambda fs=fs: _evaluate_file(fs, evaluator, values, diags))
-    diags.extend(evaluator.diagnostics)
-    t3 = time.perf_counter()
-    analysis = Analysis(MappingProxyType({f.path: f for f in all_files}), index, MappingProxyType(resolved),
-                        MappingProxyType(values), MappingProxyType(robots), ())
-    extras: dict[str, object] = {}
-    if run_checks:
-        from .checks import run_checks as run
-        diags.extend(run(analysis, extras))
-    t4 = time.perf_counter()
-    diags = sorted(set(diags), key=Diagnostic.sort_key)
-    timings = {"parse": t1 - t0, "bind": t2 - t1, "units": t3 - t2, "checks": t4 - t3, "total": t4 - t0}
-    return Analysis(analysis.files, index, analysis.resolved, analysis.values, analysis.robots,
-                    tuple(diags), MappingProxyType(timings), MappingProxyType(extras))
+    workspace = Workspace(run_checks=run_checks)
+    result = workspace.update({f.path: f for f in parsed if f.path != STDLIB_PATH}).analysis
+    timings = dict(result.timings)
+    timings["parse"], timings["total"] = t1 - t0, timings["total"] + t1 - t0
+    result = dataclasses.replace(result, timings=MappingProxyType(timings))
+    return with_diagnostics(result, diags) if diags else result
 
 
-def _evaluate_file(fs: FileSyntax, evaluator: UnitEvaluator, values: dict, diags: list) -> None:
-    for _, decl in fs.decls:       # every unit once, so cycles show where they are declared
-        if decl.kind == "unit":
-            evaluator.unit(decl)
-    evaluate(fs.quantities, evaluator, values, diags)
+def with_diagnostics(analysis: Analysis, extra: Sequence[Diagnostic]) -> Analysis:
+    """`analysis` with more diagnostics (e.g. files that could not be read)."""
+    by_path = {p: list(ds) for p, ds in analysis.by_path.items()}
+    for d in extra:
+        by_path.setdefault(d.span.path, []).append(d)
+    by_path = {p: tuple(sorted(set(ds), key=Diagnostic.sort_key)) for p, ds in by_path.items()}
+    every = tuple(d for p in sorted(by_path) for d in by_path[p])
+    return dataclasses.replace(analysis, diagnostics=every, by_path=MappingProxyType(by_path))
 
 
-def _index_file(fs: FileSyntax, index: SymbolIndex, robots: dict[str, m.UrdfRobot]) -> list[Diagnostic]:
-    out = []
-    for namespace, decl in fs.decls:
-        if namespace:
-            index.add_namespace(namespace)
-        index.add(decl, fs.path, namespace)
-    for imp in fs.imports:
-        if imp.path is None:
-            continue
-        urdf_path = str((Path(fs.path).parent / imp.path).resolve())
-        result = load_urdf(urdf_path)
-        for p in result.problems:
-            related = ()
-            if p.line:
-                line = p.line - 1
-                related = (Related(Span(urdf_path, 0, 0, line, 0, line, 0), p.message),)
-            where = f"{imp.path}:{p.line}: " if p.line else ""
-            out.append(Diagnostic(p.code, f"{where}{p.message}", imp.span, related=related))
-        robot = result.robot
-        if robot is not None and robots.get(robot.name) is not robot:
-            if robot.name not in robots:
-                robots[robot.name] = robot
-            index.add(robot, urdf_path, "")
-    return out
-
-
-def _bind_file(fs: FileSyntax, binder: Binder, resolved: dict[m.Ref, Symbol]) -> list[Diagnostic]:
-    out = []
-    scope = file_scope(fs)
-    for imp in fs.imports:
-        d = binder.check_import(imp)
-        if d is not None:
-            out.append(d)
-    for use in fs.refs:
-        sym, diag = binder.resolve(use, scope)
-        if sym is not None:
-            resolved[use.ref] = sym
-        elif diag is not None:
-            out.append(diag)
-    return out

@@ -7,6 +7,7 @@ The first candidate with a symbol of an acceptable kind wins. Every miss is repo
 """
 from __future__ import annotations
 
+import bisect
 import difflib
 from dataclasses import dataclass
 
@@ -49,35 +50,121 @@ class Symbol:
     element: m.Decl
     path: str
     namespace: str
+    order: tuple = ()          # (rank, path, ordinal): the workspace's declaration order
+
+
+def _group(kind: str) -> str:
+    return _GROUPS.get(kind, "element")
 
 
 class SymbolIndex:
     """All symbols of a workspace by qualified name (a name may carry several kinds, e.g.
-    an Object and the URDF robot of its kinematics)."""
+    an Object and the URDF robot of its kinematics). Symbols are added and removed per
+    file; each name's symbols stay in workspace order (standard library, .gddl files by
+    path, URDF files), so the first declaration of a duplicate is the same whatever the
+    order of edits."""
 
     def __init__(self) -> None:
         self.by_qname: dict[str, list[Symbol]] = {}
         self.namespaces: set[str] = set()
-        self.duplicates: list[tuple[Symbol, Symbol]] = []
+        self._namespace_uses: dict[str, int] = {}
+        self._qnames_of: dict[str, list[str]] = {}       # path -> qnames it added
+        self._namespaces_of: dict[str, list[str]] = {}   # path -> namespaces it added
+        self._kinds: dict[str, dict[str, int]] = {}      # kind -> qname -> symbol count
 
-    def add(self, decl: m.Decl, path: str, namespace: str) -> None:
-        sym = Symbol(decl.qname, decl.kind, decl, path, namespace)
-        existing = self.by_qname.setdefault(decl.qname, [])
-        group = _GROUPS.get(decl.kind, "element")
-        clash = next((s for s in existing if _GROUPS.get(s.kind, "element") == group), None)
-        if clash is not None:
-            self.duplicates.append((clash, sym))
-        existing.append(sym)
-        for child in decl.children():
-            self.add(child, path, namespace)
+    def add_file(self, path: str, decls, rank: int = 1) -> set[str]:
+        """Index `decls` ((namespace, Decl) pairs) of `path`; returns the qnames touched."""
+        touched: list[str] = []
+        new_namespaces: list[str] = []
+        counter = iter(range(1 << 62))
+        for namespace, decl in decls:
+            if namespace:
+                new_namespaces += self._add_namespace(path, namespace)
+            self._add(decl, path, namespace, rank, counter, touched)
+        self._qnames_of.setdefault(path, []).extend(touched)
+        return set(touched) | {namespace_key(n) for n in new_namespaces}
 
-    def add_namespace(self, namespace: str) -> None:
-        parts = namespace.split(".")
-        for i in range(1, len(parts) + 1):
-            self.namespaces.add(".".join(parts[:i]))
+    def remove_path(self, path: str) -> set[str]:
+        """Drop every symbol and namespace `path` added; returns the qnames touched."""
+        touched = set(self._qnames_of.pop(path, ()))
+        for qname in touched:
+            syms = self.by_qname.get(qname, [])
+            kept = [s for s in syms if s.path != path]
+            for s in syms:
+                if s.path == path:
+                    self._count(s.kind, qname, -1)
+            if kept:
+                self.by_qname[qname] = kept
+            else:
+                self.by_qname.pop(qname, None)
+        for namespace in self._namespaces_of.pop(path, ()):
+            self._namespace_uses[namespace] -= 1
+            if not self._namespace_uses[namespace]:
+                del self._namespace_uses[namespace]
+                self.namespaces.discard(namespace)
+                touched.add(namespace_key(namespace))
+        return touched
+
+    def paths(self) -> list[str]:
+        return list(self._qnames_of)
+
+    def duplicates(self, qnames) -> list[tuple[Symbol, Symbol]]:
+        """(first, later) pairs of symbols of one name and kind group, among `qnames`."""
+        out = []
+        for qname in qnames:
+            syms = self.by_qname.get(qname, ())
+            if len(syms) < 2:
+                continue
+            first: dict[str, Symbol] = {}
+            for s in syms:
+                g = _group(s.kind)
+                if g in first:
+                    out.append((first[g], s))
+                else:
+                    first[g] = s
+        return out
 
     def of_kinds(self, kinds: frozenset[str]) -> list[Symbol]:
-        return [s for syms in self.by_qname.values() for s in syms if s.kind in kinds]
+        names = {q for k in kinds for q in self._kinds.get(k, ())}
+        return [s for q in names for s in self.by_qname.get(q, ()) if s.kind in kinds]
+
+    def _add(self, decl: m.Decl, path: str, namespace: str, rank: int, counter, touched: list) -> None:
+        sym = Symbol(decl.qname, decl.kind, decl, path, namespace, (rank, path, next(counter)))
+        existing = self.by_qname.setdefault(decl.qname, [])
+        if existing and existing[-1].order > sym.order:
+            bisect.insort(existing, sym, key=lambda s: s.order)
+        else:
+            existing.append(sym)
+        self._count(decl.kind, decl.qname, 1)
+        touched.append(decl.qname)
+        for child in decl.children():
+            self._add(child, path, namespace, rank, counter, touched)
+
+    def _count(self, kind: str, qname: str, delta: int) -> None:
+        names = self._kinds.setdefault(kind, {})
+        n = names.get(qname, 0) + delta
+        if n > 0:
+            names[qname] = n
+        else:
+            names.pop(qname, None)
+
+    def _add_namespace(self, path: str, namespace: str) -> list[str]:
+        """Count `namespace` and its prefixes as used by `path`; returns the new ones."""
+        parts, new = namespace.split("."), []
+        for i in range(1, len(parts) + 1):
+            prefix = ".".join(parts[:i])
+            uses = self._namespace_uses.get(prefix, 0)
+            if not uses:
+                new.append(prefix)
+                self.namespaces.add(prefix)
+            self._namespace_uses[prefix] = uses + 1
+            self._namespaces_of.setdefault(path, []).append(prefix)
+        return new
+
+
+def namespace_key(namespace: str) -> str:
+    """How a package name appears among qnames probed and touched (never a real qname)."""
+    return "package:" + namespace
 
 
 @dataclass(frozen=True)
@@ -114,9 +201,14 @@ class Binder:
         self.index = index
         self._names_by_kinds: dict[frozenset[str], list[str]] = {}
 
-    def resolve(self, use: RefUse, scope: FileScope) -> tuple[Symbol | None, Diagnostic | None]:
+    def resolve(self, use: RefUse, scope: FileScope,
+                probes: set[str] | None = None) -> tuple[Symbol | None, Diagnostic | None]:
+        """The symbol `use` names, or the diagnostic of the miss. `probes` collects every
+        qname looked at: a new or removed symbol of one of them can change the outcome."""
         wrong: Symbol | None = None
         for qname in candidates(use, scope):
+            if probes is not None:
+                probes.add(qname)
             syms = self.index.by_qname.get(qname)
             if not syms:
                 continue
@@ -157,18 +249,22 @@ class Binder:
                     forms.add(qname[len(p) + 1:])
         return difflib.get_close_matches(use.ref.text, sorted(forms), n=3, cutoff=0.6)
 
-    def check_import(self, imp: m.Import) -> Diagnostic | None:
+    def check_import(self, imp: m.Import, probes: set[str] | None = None) -> Diagnostic | None:
         if imp.target is None:
             return None
         span = imp.target_span or imp.span
         if imp.wildcard:
             prefix = imp.target[:-2]
+            if probes is not None:
+                probes.add(namespace_key(prefix))
             if prefix in self.index.namespaces:
                 return None
             close = difflib.get_close_matches(prefix, sorted(self.index.namespaces), n=1)
             hint = f"; did you mean '{close[0]}.*'?" if close else ""
             return Diagnostic("import-not-found", f"no package '{prefix}' in the workspace{hint}", span,
                               data={"suggestions": tuple(c + ".*" for c in close)})
+        if probes is not None:
+            probes.add(imp.target)
         if imp.target in self.index.by_qname:
             return None
         return Diagnostic("import-not-found", f"nothing named '{imp.target}' to import", span)

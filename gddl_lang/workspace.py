@@ -1,0 +1,359 @@
+"""`Workspace`: the analysis of a set of files kept current edit by edit.
+
+An edit re-parses the edited file only. Binding is redone for that file, for the files
+whose references resolved into it, and for the files that looked up one of the names it
+added or removed; unit evaluation and checks are redone for those files and every file
+that depends on them through references (a check on a specification reads the
+prototype, the task and the hand it names). Everything else is reused, so the cost of an
+edit follows the edit, not the size of the workspace. `analyze()` is a workspace built
+once, so both paths give the same diagnostics.
+"""
+from __future__ import annotations
+
+import dataclasses
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from types import MappingProxyType
+from typing import Iterable, Iterator, Mapping
+
+from . import model as m
+from .binder import Binder, SymbolIndex, file_scope
+from .diagnostics import Diagnostic, Related
+from .evaluate import UnitEvaluator, evaluate
+from .source import FileSyntax, parse_file
+from .span import Span
+from .urdf import load as load_urdf
+
+RANK_STDLIB, RANK_GDDL, RANK_URDF = 0, 1, 2
+
+
+@dataclass
+class _FileState:
+    """What one .gddl file contributes (replaced, never mutated, once published)."""
+
+    syntax: FileSyntax
+    resolved: dict = field(default_factory=dict)          # Ref -> Symbol
+    bind_diagnostics: list = field(default_factory=list)
+    deps: frozenset = frozenset()                         # paths its references resolve into
+    probes: frozenset = frozenset()                       # qnames looked up
+    urdfs: tuple = ()                                     # URDF paths imported
+    values: dict = field(default_factory=dict)            # Quantity -> SI pint quantity
+    unit_diagnostics: list = field(default_factory=list)
+    check_diagnostics: list = field(default_factory=list)
+    extras: dict = field(default_factory=dict)
+    unresolved: bool = False
+
+
+class _PerFile(Mapping):
+    """A read-only mapping of nodes (Ref or Quantity) spread over per-file dicts, found
+    by the node's own span path: a snapshot costs one small dict, not a copy of all."""
+
+    def __init__(self, parts: Mapping[str, Mapping]) -> None:
+        self._parts = parts
+
+    def __getitem__(self, key):
+        return self._parts[key.span.path][key]
+
+    def get(self, key, default=None):
+        part = self._parts.get(key.span.path)
+        return part.get(key, default) if part is not None else default
+
+    def __contains__(self, key) -> bool:
+        part = self._parts.get(getattr(getattr(key, "span", None), "path", None))
+        return part is not None and key in part
+
+    def __iter__(self) -> Iterator:
+        for part in self._parts.values():
+            yield from part
+
+    def __len__(self) -> int:
+        return sum(len(p) for p in self._parts.values())
+
+
+@dataclass(frozen=True)
+class Update:
+    """What one call to `Workspace.update` did: the new analysis, the files whose
+    diagnostics may have changed, and how many files each phase redid."""
+
+    analysis: object
+    changed: frozenset
+    parsed: int
+    bound: int
+    checked: int
+
+
+class Workspace:
+    """Files by path (the standard library included), their analysis, and the
+    dependency graph between them. Not thread-safe: one owner calls `update`."""
+
+    def __init__(self, run_checks: bool = True) -> None:
+        from .analysis import STDLIB_PATH, stdlib
+        self.run_checks = run_checks
+        self.stdlib_path = STDLIB_PATH
+        self.index = SymbolIndex()
+        self.files: dict[str, _FileState] = {}
+        self.robots: dict[str, tuple[m.UrdfRobot, str]] = {}     # name -> (robot, urdf path)
+        self.importers: dict[str, set[str]] = {}                # urdf path -> .gddl paths
+        self.urdf_diagnostics: dict[str, list[Diagnostic]] = {}  # .gddl path -> its imports' problems
+        self.duplicates: dict[str, list[Diagnostic]] = {}        # qname -> diagnostics
+        self.parse_cache: dict = {}
+        self.analysis = None
+        self._diagnostics_by_path: dict[str, tuple[Diagnostic, ...]] = {}
+        self._std = stdlib()
+        self.update({STDLIB_PATH: self._std})
+
+    # -- public ------------------------------------------------------------------------
+    def update(self, changes: Mapping[str, FileSyntax | str | None],
+               urdf_changed: Iterable[str] = ()) -> Update:
+        """Apply changes (path -> new text or parsed file, or None to remove the file) and
+        URDF files changed on disk; re-analyse what depends on them."""
+        t0 = time.perf_counter()
+        parsed = 0
+        touched: set[str] = set()
+        edited: set[str] = set()
+        for path, new in changes.items():
+            if isinstance(new, str):
+                new = self._parse(path, new)
+                parsed += 1
+            touched |= self._unindex(path)
+            if new is None:
+                self.files.pop(path, None)
+            else:
+                self.files[path] = _FileState(new)
+                touched |= self._index(path, new)
+            edited.add(path)
+        t1 = time.perf_counter()
+        touched |= self._reload_urdfs(edited, set(urdf_changed))
+        # A file is rebound when it looked up a name that was removed or (re)declared: that
+        # covers references into the edited files, whose elements are all new objects.
+        rebind = {p for p in edited if p in self.files}
+        if touched:
+            for path, st in self.files.items():
+                if st.probes & touched or st.unresolved:
+                    rebind.add(path)
+        binder = Binder(self.index)
+        for path in sorted(rebind):
+            self._bind(path, binder)
+        recheck = self._dependents_closure(rebind)
+        for qname in touched:
+            self._duplicates(qname)
+        t2 = time.perf_counter()
+        for path in sorted(recheck):
+            self._evaluate(path)
+        snapshot = self._snapshot()
+        t3 = time.perf_counter()
+        if self.run_checks:
+            for path in sorted(recheck):
+                self._check(path, snapshot)
+        t4 = time.perf_counter()
+        self.analysis = self._publish(snapshot)
+        t5 = time.perf_counter()
+        timings = {"parse": t1 - t0, "bind": t2 - t1, "units": t3 - t2, "checks": t4 - t3,
+                   "publish": t5 - t4, "total": t5 - t0}
+        self.analysis = dataclasses.replace(self.analysis, timings=MappingProxyType(timings))
+        changed = self._changed_paths()
+        return Update(self.analysis, frozenset(changed), parsed, len(rebind), len(recheck))
+
+    def paths(self) -> list[str]:
+        return sorted(p for p in self.files if p != self.stdlib_path)
+
+    # -- phases ------------------------------------------------------------------------
+    def _parse(self, path: str, text: str) -> FileSyntax:
+        key = (path, text)
+        fs = self.parse_cache.get(key)
+        if fs is None:
+            fs = parse_file(text, path)
+            if len(self.parse_cache) > 4096:
+                self.parse_cache.clear()
+            self.parse_cache[key] = fs
+        return fs
+
+    def _index(self, path: str, fs: FileSyntax) -> set[str]:
+        rank = RANK_STDLIB if path == self.stdlib_path else RANK_GDDL
+        return self.index.add_file(path, fs.decls, rank)
+
+    def _unindex(self, path: str) -> set[str]:
+        touched = self.index.remove_path(path)
+        st = self.files.get(path)
+        for urdf_path in st.urdfs if st else ():
+            self.importers.get(urdf_path, set()).discard(path)
+        self.urdf_diagnostics.pop(path, None)
+        return touched
+
+    def _reload_urdfs(self, edited: set[str], changed: set[str]) -> set[str]:
+        """Register the URDF imports of edited files; (re)load robots of URDF files that
+        gained their first importer, lost their last one, or changed on disk."""
+        touched: set[str] = set()
+        for path in edited:
+            st = self.files.get(path)
+            if st is None:
+                continue
+            urdfs = []
+            for imp in st.syntax.imports:
+                if imp.path is None:
+                    continue
+                urdf_path = str((Path(path).parent / imp.path).resolve())
+                urdfs.append(urdf_path)
+                if not self.importers.get(urdf_path):
+                    changed.add(urdf_path)
+                self.importers.setdefault(urdf_path, set()).add(path)
+            st.urdfs = tuple(urdfs)
+        for urdf_path, users in list(self.importers.items()):
+            if not users:
+                changed.add(urdf_path)
+        for urdf_path in changed:
+            touched |= self.index.remove_path(urdf_path)
+            for name, (robot, where) in list(self.robots.items()):
+                if where == urdf_path:
+                    del self.robots[name]
+            users = self.importers.get(urdf_path)
+            if not users:
+                self.importers.pop(urdf_path, None)
+                continue
+            result = load_urdf(urdf_path)
+            robot = result.robot
+            if robot is not None and robot.name not in self.robots:
+                self.robots[robot.name] = (robot, urdf_path)
+                touched |= self.index.add_file(urdf_path, [("", robot)], RANK_URDF)
+        for path, st in self.files.items():          # problems are shown on each import
+            if path in edited or set(st.urdfs) & changed:
+                self.urdf_diagnostics[path] = list(_urdf_problems(st.syntax))
+        return touched
+
+    def _bind(self, path: str, binder: Binder) -> None:
+        st = self.files[path]
+        fs = st.syntax
+        scope = file_scope(fs)
+        probes: set[str] = set()
+        resolved, diags, deps, unresolved = {}, [], set(st.urdfs), False
+        try:
+            for imp in fs.imports:
+                d = binder.check_import(imp, probes)
+                if d is not None:
+                    diags.append(d)
+            for use in fs.refs:
+                sym, diag = binder.resolve(use, scope, probes)
+                if sym is not None:
+                    resolved[use.ref] = sym
+                    deps.add(sym.path)
+                else:
+                    unresolved = True
+                    if diag is not None:
+                        diags.append(diag)
+        except Exception as err:   # a bug of ours: reported, never raised at the user
+            from .analysis import internal_error
+            diags.append(internal_error("name resolution", path, err))
+        deps.discard(path)
+        st.resolved, st.bind_diagnostics, st.deps = resolved, diags, frozenset(deps)
+        st.probes, st.unresolved = frozenset(probes), unresolved
+
+    def _dependents_closure(self, start: set[str]) -> set[str]:
+        reverse: dict[str, set[str]] = {}
+        for path, st in self.files.items():
+            for dep in st.deps:
+                reverse.setdefault(dep, set()).add(path)
+        seen, todo = set(start), list(start)
+        while todo:
+            for user in reverse.get(todo.pop(), ()):
+                if user not in seen:
+                    seen.add(user)
+                    todo.append(user)
+        return {p for p in seen if p in self.files}
+
+    def _evaluate(self, path: str) -> None:
+        from .analysis import guarded
+        st = self.files[path]
+        values, diags = {}, []
+        std_units = {d.name: d for _, d in self._std.decls if d.kind == "unit"}
+        evaluator = UnitEvaluator(lambda r: self._target(r), std_units)
+
+        def run() -> None:
+            for _, decl in st.syntax.decls:   # every unit once: a cycle shows where it is declared
+                if decl.kind == "unit":
+                    evaluator.unit(decl)
+            evaluate(st.syntax.quantities, evaluator, values, diags)
+        guarded("unit evaluation", path, diags, run)
+        diags += [d for d in evaluator.diagnostics if d.span.path == path]
+        st.values, st.unit_diagnostics = values, diags
+
+    def _target(self, ref: m.Ref) -> m.Decl | None:
+        st = self.files.get(ref.span.path)
+        sym = st.resolved.get(ref) if st is not None else None
+        return sym.element if sym is not None else None
+
+    def _duplicates(self, qname: str) -> None:
+        diags = [Diagnostic("duplicate-declaration", f"'{second.qname}' is declared more than once",
+                            second.element.name_span,
+                            related=(Related(first.element.name_span, "first declared here"),))
+                 for first, second in self.index.duplicates([qname])]
+        if diags:
+            self.duplicates[qname] = diags
+        else:
+            self.duplicates.pop(qname, None)
+
+    def _check(self, path: str, snapshot) -> None:
+        from .checks import run_checks
+        st = self.files[path]
+        extras: dict = {}
+        st.check_diagnostics = run_checks(dataclasses.replace(snapshot, scope=frozenset({path})), extras)
+        st.extras = extras
+
+    # -- snapshots ---------------------------------------------------------------------
+    def _snapshot(self):
+        from .analysis import Analysis
+        files = {p: st.syntax for p, st in sorted(self.files.items(), key=lambda kv: _order(kv[0], self.stdlib_path))}
+        resolved = _PerFile({p: st.resolved for p, st in self.files.items()})
+        values = _PerFile({p: st.values for p, st in self.files.items()})
+        robots = {name: robot for name, (robot, _) in self.robots.items()}
+        return Analysis(MappingProxyType(files), self.index, resolved, values, MappingProxyType(robots), ())
+
+    def _publish(self, snapshot):
+        by_path: dict[str, list[Diagnostic]] = {}
+        for st in self.files.values():
+            fs = st.syntax
+            for group in (fs.diagnostics, st.bind_diagnostics, st.unit_diagnostics, st.check_diagnostics,
+                          self.urdf_diagnostics.get(fs.path, ())):
+                for d in group:
+                    by_path.setdefault(d.span.path, []).append(d)
+        for diags in self.duplicates.values():
+            for d in diags:
+                by_path.setdefault(d.span.path, []).append(d)
+        self._previous = self._diagnostics_by_path
+        self._diagnostics_by_path = {p: tuple(sorted(set(ds), key=Diagnostic.sort_key)) for p, ds in by_path.items()}
+        every = tuple(d for p in sorted(self._diagnostics_by_path) for d in self._diagnostics_by_path[p])
+        extras: dict = {}
+        for st in self.files.values():
+            _merge_extras(extras, st.extras)
+        return dataclasses.replace(snapshot, diagnostics=every, extras=MappingProxyType(extras),
+                                   by_path=MappingProxyType(self._diagnostics_by_path))
+
+    def _changed_paths(self) -> set[str]:
+        old, new = self._previous, self._diagnostics_by_path
+        return {p for p in set(old) | set(new) if old.get(p, ()) != new.get(p, ())}
+
+
+def _order(path: str, stdlib_path: str) -> tuple:
+    return (path != stdlib_path, path)
+
+
+def _merge_extras(into: dict, part: Mapping) -> None:
+    for key, value in part.items():
+        if isinstance(value, dict):
+            into.setdefault(key, {}).update(value)
+        else:
+            into[key] = value
+
+
+def _urdf_problems(fs: FileSyntax) -> Iterator[Diagnostic]:
+    for imp in fs.imports:
+        if imp.path is None:
+            continue
+        urdf_path = str((Path(fs.path).parent / imp.path).resolve())
+        for p in load_urdf(urdf_path).problems:
+            related = ()
+            if p.line:
+                line = p.line - 1
+                related = (Related(Span(urdf_path, 0, 0, line, 0, line, 0), p.message),)
+            where = f"{imp.path}:{p.line}: " if p.line else ""
+            yield Diagnostic(p.code, f"{where}{p.message}", imp.span, related=related)
