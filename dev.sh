@@ -25,7 +25,7 @@ case "${1:-}" in
     setup_python
     # The example has one deliberate error: the one-DOF gripper cannot hold the bottle
     # and pull the trigger (hand-cannot-perform-task). Exit 1 is that expected outcome.
-    status=0; .venv/bin/gddl check examples/spray_bottle || status=$?
+    status=0; .venv/bin/gddl check examples/spray_bottle examples/hands || status=$?
     [ "$status" -le 1 ] || exit "$status"
     echo "(expected: exactly one error, the gripper specification; the SDH one is feasible)"
     ;;

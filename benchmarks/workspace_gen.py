@@ -8,7 +8,7 @@ from pathlib import Path
 EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "spray_bottle"
 
 HEADER = f'''import "{(EXAMPLE / "urdf" / "spray_bottle.urdf").as_posix()}"
-import "{(EXAMPLE / "hands" / "urdf" / "sdh.urdf").as_posix()}"
+import "{(EXAMPLE.parent / "hands" / "urdf" / "sdh.urdf").as_posix()}"
 VF1: VirtualFinger
 VF2: VirtualFinger
 '''

@@ -10,13 +10,13 @@ import pytest
 from gddl_lang.analysis import analyze
 from gddl_lang.checks.feasibility import feasible_choices
 
-from .conftest import EXAMPLES
+from .conftest import EXAMPLES, HANDS, SPRAY_WORKSPACE
 
 SPRAY = EXAMPLES / "spray_bottle"
 
 
 def test_spray_bottle_reports_only_the_gripper():
-    analysis = analyze([SPRAY])
+    analysis = analyze(SPRAY_WORKSPACE)
     assert [(d.code, Path(d.span.path).name) for d in analysis.diagnostics] == [
         ("hand-cannot-perform-task", "prototype.gddl")]
     d = analysis.diagnostics[0]
@@ -25,7 +25,7 @@ def test_spray_bottle_reports_only_the_gripper():
 
 
 def test_sdh_has_a_feasible_choice():
-    analysis = analyze([SPRAY])
+    analysis = analyze(SPRAY_WORKSPACE)
     spec = analysis.lookup("sdh_spray_with_spray_bottle")
     choices = feasible_choices(analysis, spec)
     assert [[sc.name for sc in c.subconfigurations] for c in choices] == [
@@ -34,10 +34,10 @@ def test_sdh_has_a_feasible_choice():
 
 
 def _mutated(file: str, old: str, new: str) -> set[str]:
-    path = str((SPRAY / file).resolve())
+    path = str((EXAMPLES / file).resolve())
     text = Path(path).read_text(encoding="utf-8")
     assert old in text, old
-    analysis = analyze([SPRAY], overlays={path: text.replace(old, new, 1)})
+    analysis = analyze(SPRAY_WORKSPACE, overlays={path: text.replace(old, new, 1)})
     codes = {d.code for d in analysis.diagnostics}
     assert "internal-error" not in codes
     return codes
@@ -47,15 +47,15 @@ MUTATIONS = [
     ("wrong unit on a joint value", "hands/sdh.gddl",
      "sdh.sdh_thumb_3_joint: JointValue { open: 0 rad", "sdh.sdh_thumb_3_joint: JointValue { open: 0 mm",
      "joint-value-dimension"),
-    ("removed affordance", "object.gddl", "offered_affordances: [transport_affordance, spray_affordance]",
+    ("removed affordance", "spray_bottle/object.gddl", "offered_affordances: [transport_affordance, spray_affordance]",
      "offered_affordances: [transport_affordance]", "affordance-not-offered"),
-    ("second Main role", "prototype.gddl", "role: Auxiliary", "role: Main", "main-strategy-count"),
+    ("second Main role", "spray_bottle/prototype.gddl", "role: Auxiliary", "role: Main", "main-strategy-count"),
     ("value for a fixed joint", "hands/sdh.gddl", "      Values {\n        sdh.sdh_knuckle_joint",
      "      Values {\n        sdh.sdh_thumb_1_joint: JointValue { open: 0 rad close: 0 rad }\n        sdh.sdh_knuckle_joint",
      "fixed-joint-value"),
     ("value past a joint limit", "hands/sdh.gddl", "sdh.sdh_thumb_3_joint: JointValue { open: 0 rad close: 1.2 rad }",
      "sdh.sdh_thumb_3_joint: JointValue { open: 0 rad close: 100 deg }", "joint-limit"),
-    ("affordance renamed", "affordances.gddl", "spray_affordance: Affordance", "sprayer_affordance: Affordance",
+    ("affordance renamed", "spray_bottle/affordances.gddl", "spray_affordance: Affordance", "sprayer_affordance: Affordance",
      "unresolved-reference"),
     ("revolute joint given a length", "hands/sdh.gddl", "close: 90 deg", "close: 5 cm", "joint-value-dimension"),
 ]
@@ -70,11 +70,11 @@ def test_removed_strategy_is_reported():
     path = SPRAY / "prototype.gddl"
     text = path.read_text(encoding="utf-8")
     block = re.search(r"\n\s*GraspStrategy \{\s*role: Auxiliary.*?\}\n", text, re.S).group()
-    codes = _mutated("prototype.gddl", block, "\n")
+    codes = _mutated("spray_bottle/prototype.gddl", block, "\n")
     assert "strategy-missing-task" in codes
 
 
 def test_every_check_code_is_documented_in_the_catalogue():
     from gddl_lang.diagnostics import CODES
-    analysis = analyze([SPRAY])
+    analysis = analyze(SPRAY_WORKSPACE)
     assert all(d.code in CODES for d in analysis.diagnostics)

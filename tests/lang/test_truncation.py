@@ -8,7 +8,7 @@ import pytest
 
 from gddl_lang.analysis import analyze, parse_sources
 
-from ..conftest import EXAMPLES
+from ..conftest import EXAMPLES, HANDS
 
 FILES = sorted(EXAMPLES.rglob("*.gddl"))
 
@@ -18,7 +18,8 @@ def test_every_prefix_analyses(path: Path):
     root = path.parent
     while root.parent != EXAMPLES:
         root = root.parent
-    others, _ = parse_sources([str(p.resolve()) for p in sorted(root.rglob("*.gddl")) if p != path])
+    roots = [root] if root == HANDS else [root, HANDS]   # every example workspace shares the hands
+    others, _ = parse_sources([str(p.resolve()) for r in roots for p in sorted(r.rglob("*.gddl")) if p != path])
     text = path.read_text(encoding="utf-8")
     from gddl_lang.source import parse_file
     for cut in range(0, len(text), 37):

@@ -10,7 +10,7 @@ import pytest
 from gddl_lang import units as u
 from gddl_lang.analysis import analyze
 
-from ..conftest import EXAMPLES
+from ..conftest import EXAMPLES, SPRAY_WORKSPACE
 
 
 def test_radian_has_its_own_dimension():
@@ -53,7 +53,7 @@ def test_thesis_gram_is_a_gram(tmp_path, listings):
 
 
 def test_user_units_extend_the_library():
-    analysis = analyze([EXAMPLES / "spray_bottle"])
+    analysis = analyze(SPRAY_WORKSPACE)
     inch = analysis.lookup("lab.units.inch")
     sampler = analysis.lookup("rear_approach_sampler")
     assert inch is not None

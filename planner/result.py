@@ -1,0 +1,264 @@
+"""Planner results and their JSON form (schema ``gddl-plan/1``, see docs/planner.md).
+
+A plan is the ranked grasps for one ``GraspSpecification``: per grasp the wrist pose
+(the hand's URDF root link ``base_link`` in the object's base frame, i.e. the frame of
+the object's URDF root link), the final joint values, the contacts and, for every
+primitive task and criterion, a value and a verdict with the reason of a failure.
+
+Units: SI throughout (metres, radians, seconds); wrench-space values in the units of
+``planner.wrench`` (unit normal force, torques scaled by 1 / object radius).
+
+JSON cannot hold non-finite numbers, so ``inf``, ``-inf`` and ``nan`` are written as the
+strings ``"Infinity"``, ``"-Infinity"`` and ``"NaN"`` and read back as floats.
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+SCHEMA = "gddl-plan/1"
+_NON_FINITE = {"Infinity": math.inf, "-Infinity": -math.inf, "NaN": math.nan}
+# A wrist pose's rotation block may deviate from orthonormal by this much (rounding).
+_ROTATION_TOLERANCE = 1e-6
+
+
+def _frozen_array(value: Any, shape: tuple[int, ...], name: str) -> np.ndarray:
+    a = np.array(value, dtype=float)
+    if a.shape != shape:
+        raise ValueError(f"{name} must have shape {shape}, got {a.shape}")
+    a.setflags(write=False)
+    return a
+
+
+@dataclass(frozen=True, eq=False)
+class Contact:
+    """One contact between a hand link and an object link.
+
+    point: (3,) contact point in the object base frame, m.
+    normal: (3,) unit INWARD object surface normal (into the object, the direction the
+        finger pushes), object base frame; normalised here.
+    hand_link / object_link: URDF link names of the touching hand and object links.
+    regions: names of the object's regions (GDDL declarations) that contain the point.
+    """
+
+    point: np.ndarray
+    normal: np.ndarray
+    hand_link: str
+    object_link: str
+    regions: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "point", _frozen_array(self.point, (3,), "Contact.point"))
+        n = np.array(self.normal, dtype=float)
+        length = float(np.linalg.norm(n)) if n.shape == (3,) else 0.0
+        if n.shape != (3,) or not math.isfinite(length) or length < 1e-12:
+            raise ValueError(f"Contact.normal must be a non-zero (3,) vector, got {self.normal!r}")
+        object.__setattr__(self, "normal", _frozen_array(n / length, (3,), "Contact.normal"))
+        object.__setattr__(self, "regions", tuple(self.regions))
+
+
+@dataclass(frozen=True)
+class CriterionResult:
+    """The verdict on one criterion of one primitive task.
+
+    task: qualified name of the primitive task (``spray_task.spray``).
+    criterion: the criterion kind (``ForceClosure``, ``EpsilonQuality``, ``VolumeQuality``,
+        ``TaskWrenchSpace``, ``RegionUsage``) or a planner check (``JointPush``).
+    value: the measured value (epsilon, volume, task wrench scale, 1.0/0.0 for yes/no
+        criteria), or None when it could not be computed (then ``reason`` says why).
+    threshold: the GDDL threshold, or None when the criterion has none.
+    passed: the verdict.
+    reason: why it failed (or why the value is missing); None when it passed.
+    """
+
+    task: str
+    criterion: str
+    value: float | None
+    threshold: float | None
+    passed: bool
+    reason: str | None = None
+
+
+@dataclass(frozen=True, eq=False)
+class GraspResult:
+    """One simulated grasp.
+
+    rank: 1 = best.  score: the ranking score (higher is better).
+    passed: every criterion of every primitive task passed.
+    wrist_pose: (4, 4) homogeneous pose of the hand's ``base_link`` in the object base
+        frame (metres).
+    joints: final value of every movable hand joint (rad or m), by URDF joint name.
+    choice: the subconfiguration choice, ``template: subconf + subconf``.
+    contacts, criteria: as above.
+    """
+
+    rank: int
+    score: float
+    passed: bool
+    wrist_pose: np.ndarray
+    joints: dict[str, float]
+    choice: str
+    contacts: tuple[Contact, ...] = ()
+    criteria: tuple[CriterionResult, ...] = ()
+
+    def __post_init__(self) -> None:
+        pose = _frozen_array(self.wrist_pose, (4, 4), "GraspResult.wrist_pose")
+        rotation = pose[:3, :3]
+        if (not np.allclose(pose[3], (0.0, 0.0, 0.0, 1.0))
+                or not np.allclose(rotation @ rotation.T, np.eye(3), atol=_ROTATION_TOLERANCE)
+                or np.linalg.det(rotation) < 0):
+            raise ValueError("GraspResult.wrist_pose must be a rigid homogeneous transform")
+        object.__setattr__(self, "wrist_pose", pose)
+        object.__setattr__(self, "joints", {str(k): float(v) for k, v in self.joints.items()})
+        object.__setattr__(self, "contacts", tuple(self.contacts))
+        object.__setattr__(self, "criteria", tuple(self.criteria))
+
+
+@dataclass(frozen=True, eq=False)
+class PlanResult:
+    """The ranked grasps of one specification.
+
+    specification / hand / object: qualified GDDL names.
+    samples: approach poses asked for; seed: the sampler seed.
+    candidates: candidate grasps that were simulated (poses that reached contact).
+    grasps: ranked, best first.  timings: seconds per phase (``kinematics``,
+        ``collision``, ``hull``, ``total``, ...).
+    """
+
+    specification: str
+    hand: str
+    object: str
+    samples: int
+    seed: int
+    candidates: int
+    grasps: tuple[GraspResult, ...] = ()
+    timings: dict[str, float] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "grasps", tuple(self.grasps))
+        object.__setattr__(self, "timings", {str(k): float(v) for k, v in self.timings.items()})
+
+
+# ---- JSON ----
+
+def _num(x: float | None) -> float | str | None:
+    if x is None:
+        return None
+    x = float(x)
+    if math.isfinite(x):
+        return x
+    return "NaN" if math.isnan(x) else ("Infinity" if x > 0 else "-Infinity")
+
+
+def _unnum(x: Any) -> float | None:
+    if x is None:
+        return None
+    if isinstance(x, str):
+        if x not in _NON_FINITE:
+            raise ValueError(f"not a number: {x!r}")
+        return _NON_FINITE[x]
+    return float(x)
+
+
+def pose_json(pose: np.ndarray) -> dict[str, Any]:
+    """A (4, 4) pose as ``matrix`` (row-major), ``position`` (m), ``quaternion_xyzw``
+    (unit, w >= 0) and ``rpy`` (rad; rotations about the fixed x, y, z axes, so
+    R = Rz(yaw) Ry(pitch) Rx(roll), as GDDL's RollPitchYawAngle)."""
+    rotation = Rotation.from_matrix(pose[:3, :3])
+    q = rotation.as_quat()                      # x, y, z, w
+    if q[3] < 0:
+        q = -q
+    return {"matrix": [[float(v) for v in row] for row in pose],
+            "position": [float(v) for v in pose[:3, 3]],
+            "quaternion_xyzw": [float(v) for v in q],
+            "rpy": [float(v) for v in rotation.as_euler("xyz")]}
+
+
+def _contact_json(c: Contact) -> dict[str, Any]:
+    return {"point": [float(v) for v in c.point], "normal": [float(v) for v in c.normal],
+            "hand_link": c.hand_link, "object_link": c.object_link, "regions": list(c.regions)}
+
+
+def _criterion_json(c: CriterionResult) -> dict[str, Any]:
+    return {"task": c.task, "criterion": c.criterion, "value": _num(c.value),
+            "threshold": _num(c.threshold), "passed": bool(c.passed), "reason": c.reason}
+
+
+def _grasp_json(g: GraspResult) -> dict[str, Any]:
+    return {"rank": int(g.rank), "score": _num(g.score), "passed": bool(g.passed),
+            "choice": g.choice, "wrist_pose": pose_json(g.wrist_pose),
+            "joints": {k: _num(v) for k, v in g.joints.items()},
+            "contacts": [_contact_json(c) for c in g.contacts],
+            "criteria": [_criterion_json(c) for c in g.criteria]}
+
+
+def to_json(plan: PlanResult) -> dict[str, Any]:
+    """The plan as a JSON-ready dict (schema ``gddl-plan/1``, docs/planner.md)."""
+    return {"schema": SCHEMA, "specification": plan.specification, "hand": plan.hand,
+            "object": plan.object, "samples": int(plan.samples), "seed": int(plan.seed),
+            "candidates": int(plan.candidates),
+            "timings": {k: _num(v) for k, v in plan.timings.items()},
+            "grasps": [_grasp_json(g) for g in plan.grasps]}
+
+
+def from_json(data: dict[str, Any]) -> PlanResult:
+    """Inverse of ``to_json``. The wrist pose is read from ``matrix``; ``position``,
+    ``quaternion_xyzw`` and ``rpy`` are derived views. Raises ValueError on another
+    schema or malformed data."""
+    if not isinstance(data, dict) or data.get("schema") != SCHEMA:
+        found = data.get("schema") if isinstance(data, dict) else type(data).__name__
+        raise ValueError(f"not a {SCHEMA} document (schema: {found!r})")
+    try:
+        grasps = tuple(
+            GraspResult(rank=int(g["rank"]), score=_unnum(g["score"]), passed=bool(g["passed"]),
+                        wrist_pose=np.array(g["wrist_pose"]["matrix"], dtype=float),
+                        joints={k: _unnum(v) for k, v in g["joints"].items()}, choice=g["choice"],
+                        contacts=tuple(Contact(point=c["point"], normal=c["normal"],
+                                               hand_link=c["hand_link"], object_link=c["object_link"],
+                                               regions=tuple(c["regions"])) for c in g["contacts"]),
+                        criteria=tuple(CriterionResult(task=c["task"], criterion=c["criterion"],
+                                                       value=_unnum(c["value"]),
+                                                       threshold=_unnum(c["threshold"]),
+                                                       passed=bool(c["passed"]), reason=c["reason"])
+                                       for c in g["criteria"]))
+            for g in data["grasps"])
+        return PlanResult(specification=data["specification"], hand=data["hand"], object=data["object"],
+                          samples=int(data["samples"]), seed=int(data["seed"]),
+                          candidates=int(data["candidates"]), grasps=grasps,
+                          timings={k: _unnum(v) for k, v in data["timings"].items()})
+    except (KeyError, TypeError) as error:
+        raise ValueError(f"malformed {SCHEMA} document: {error!r}") from error
+
+
+def write_json(path: str | os.PathLike, plan: PlanResult) -> None:
+    """Write the plan as indented JSON, atomically: a temporary file in the target's
+    folder is written, flushed and renamed over ``path``."""
+    target = Path(path)
+    text = json.dumps(to_json(plan), indent=2, allow_nan=False) + "\n"
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent or ".")
+    try:
+        os.chmod(tmp, 0o644)                   # mkstemp makes it private (0600)
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, target)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except FileNotFoundError:
+            pass
+        raise
+
+
+def read_json(path: str | os.PathLike) -> PlanResult:
+    """Read a plan written by ``write_json``."""
+    return from_json(json.loads(Path(path).read_text(encoding="utf-8")))
