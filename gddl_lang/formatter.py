@@ -1,0 +1,692 @@
+"""The canonical layout of `.gddl` text (`format_text`) and the `gddl format` command.
+
+The formatter is a token-based re-layout: the text is split into tokens (names, numbers,
+strings, comments, punctuation, brackets), the brackets are matched into groups, and the
+groups are written out again with the rules of docs/language.md section "Formatting".
+Only whitespace changes (and the spaces inside `{ frame }` / `[ orientation ]` names,
+which the language ignores), so the meaning of a file never changes; the result is
+checked against the input (same tokens, still parses) before it is returned.
+
+`format_text` is pure and never raises on user input: text with syntax errors gives
+`None`, so that an editor never reformats broken text.
+"""
+from __future__ import annotations
+
+import difflib
+import os
+import re
+import stat
+import sys
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Union
+
+from .keywords import BLOCKS
+from .parser import parse
+
+INDENT = "  "              # one indentation level
+COMMENT_GAP = 2            # at least this many spaces before a trailing `//` comment
+MAX_WIDTH = 100            # a bracketed group written on one line stays so if it fits
+
+# Keywords that are always followed by a `{ ... }` block, and those whose block is
+# optional (`a: Affordance` may be followed by a frame declaration `{f}: Frame(...)`).
+# tests/lang/test_formatter.py checks both sets against gddl.tx.
+BLOCK_KEYWORDS = frozenset((
+    "Dimension", "Unit", "ScaledUnit", "RealRegion", "MarkerRegion", "VirtualLink", "Object",
+    "Friction", "MotionSpec", "ManipulationTask", "Decomposition", "DirectManipulationTask",
+    "ToolUseTask", "JointActivationTask", "LinkActivationTask", "Evaluation", "RegionUsage",
+    "GraspTaxonomy", "Category", "Grasp", "Example", "Manipulator", "Gripper", "DextrousHand",
+    "AnthropomorphicHand", "KinematicAnnotation", "Palm", "Thumb", "Finger", "SubConfigurations",
+    "SubConfiguration", "VirtualFingerMap", "Values", "JointValue", "PlanarPoseSampler",
+    "SpherePoseSampler", "CylinderPoseSampler", "PlanarPositionSampler", "SpherePositionSampler",
+    "CylinderPositionSampler", "GraspPrototype", "GraspTemplates", "GraspTemplate", "Strategies",
+    "GraspStrategy", "Approach", "GraspSpecification",
+))
+OPTIONAL_BLOCK_KEYWORDS = frozenset(("Affordance", "Material", "EpsilonQuality", "VolumeQuality",
+                                     "TaskWrenchSpace"))
+# Members of a block that start with a keyword rather than with `name:`.
+UNNAMED_MEMBERS = frozenset(BLOCKS) | frozenset((
+    "import", "package", "GraspStrategy", "ForceClosure", "EpsilonQuality", "VolumeQuality",
+    "TaskWrenchSpace",
+))
+
+# ---- tokens ----------------------------------------------------------------------------
+# The regular expressions are those of gddl.tx and of textX's STRING, so that the tokens
+# are the ones the parser sees.
+_WS = re.compile(r"[ \t\r\n]*")
+_STRING = re.compile(r'("(\\"|[^"])*")|(\'(\\\'|[^\'])*\')')
+_LINE_COMMENT = re.compile(r"//[^\n]*")
+_BLOCK_COMMENT = re.compile(r"/\*[\s\S]*?\*/")
+_FRAME = re.compile(r"\{[ \t]*([^\d\W]\w*)[ \t]*\}")
+_NAME = re.compile(r"[^\d\W]\w*(?:\.[^\d\W]\w*)*")
+_NUM = re.compile(r"[-+]?(?:\d+\.\d*|\.\d+|\d+)(?:[eE][-+]?\d+)?")
+_INT = re.compile(r"[-+]?\d+")
+_PAIRS = {"{": "}", "(": ")", "[": "]"}
+COMMENTS = ("line", "block")
+
+
+@dataclass
+class Tok:
+    kind: str      # word num str frame punct open close line block other
+    text: str
+    nl: int        # newlines in the whitespace just before the token
+    ws: bool       # any whitespace just before the token
+
+
+@dataclass
+class Group:
+    open: Tok
+    items: list = field(default_factory=list)
+    close: Tok | None = None
+    multiline: bool = False
+
+    @property
+    def nl(self) -> int:
+        return self.open.nl
+
+
+Node = Union[Tok, Group]
+
+
+class _Unformattable(Exception):
+    """The text cannot be laid out (only for text that the parser would refuse)."""
+
+
+def tokenize(text: str) -> list[Tok]:
+    toks: list[Tok] = []
+    pos, end = 0, len(text)
+    while True:
+        ws = _WS.match(text, pos).group()
+        pos += len(ws)
+        if pos >= end:
+            return toks
+        nl, c = ws.count("\n"), text[pos]
+        kind, mt = "other", None
+        if text.startswith("//", pos):
+            kind, mt = "line", _LINE_COMMENT.match(text, pos)
+        elif text.startswith("/*", pos):
+            mt = _BLOCK_COMMENT.match(text, pos)
+            kind = "block" if mt else "other"
+        elif c in "\"'":
+            mt = _STRING.match(text, pos)
+            kind = "str" if mt else "other"
+        elif c == "{":
+            mt = _FRAME.match(text, pos)
+            if mt and not _opens_block(toks):
+                toks.append(Tok("frame", "{" + mt.group(1) + "}", nl, bool(ws)))
+                pos = mt.end()
+                continue
+            kind, mt = "open", None
+        elif c in "([":
+            kind = "open"
+        elif c in "})]":
+            kind = "close"
+        else:
+            last = _last_significant(toks)
+            mt = _INT.match(text, pos) if last is not None and last.text == "^" else _NUM.match(text, pos)
+            if mt:
+                kind = "num"
+            else:
+                mt = _NAME.match(text, pos)
+                kind = "word" if mt else ("punct" if c in ":=,.^|*" else "other")
+        if mt is None:
+            token_text, pos = c, pos + 1
+        else:
+            token_text, pos = mt.group(), mt.end()
+        if kind == "line":
+            token_text = token_text.rstrip()
+        elif kind == "block":
+            token_text = "\n".join(line.rstrip() for line in token_text.split("\n"))
+        toks.append(Tok(kind, token_text, nl, bool(ws)))
+
+
+def _last_significant(toks: list[Tok], skip: int = 0) -> Tok | None:
+    for t in reversed(toks):
+        if t.kind not in COMMENTS:
+            if skip == 0:
+                return t
+            skip -= 1
+    return None
+
+
+def _opens_block(toks: list[Tok]) -> bool:
+    """Whether a `{name}` here opens a block rather than being a frame name: after a
+    keyword that requires a block, a package's name, or `by "author"`."""
+    p1, p2 = _last_significant(toks), _last_significant(toks, 1)
+    if p1 is None:
+        return False
+    if p1.kind == "word":
+        if p2 is not None and p2.kind == "word" and p2.text == "import":
+            return False
+        if p2 is not None and p2.kind == "word" and p2.text == "package":
+            return True
+        return p1.text in BLOCK_KEYWORDS
+    return p1.kind == "str" and p2 is not None and p2.text == "by"
+
+
+def build(toks: list[Tok]) -> list[Node]:
+    """Match brackets into groups; raises _Unformattable when they do not match."""
+    root: list[Node] = []
+    stack: list[tuple[Group | None, list[Node]]] = [(None, root)]
+    for t in toks:
+        if t.kind == "open":
+            g = Group(t)
+            stack[-1][1].append(g)
+            stack.append((g, g.items))
+        elif t.kind == "close":
+            g = stack[-1][0]
+            if g is None or _PAIRS[g.open.text] != t.text:
+                raise _Unformattable
+            g.close = t
+            g.multiline = _spans_lines(g)
+            stack.pop()
+        else:
+            stack[-1][1].append(t)
+    if len(stack) > 1:
+        raise _Unformattable
+    return root
+
+
+def _spans_lines(g: Group) -> bool:
+    """A newline between the group's brackets (newlines inside strings do not count)."""
+    if g.close is not None and g.close.nl:
+        return True
+    for n in g.items:
+        if n.nl or (isinstance(n, Group) and n.multiline):
+            return True
+        if isinstance(n, Tok) and n.kind in COMMENTS and "\n" in n.text:
+            return True
+    return False
+
+
+# ---- layout ------------------------------------------------------------------------------
+@dataclass
+class _Line:
+    indent: int              # levels; -1 for a line that continues a multi-line token
+    code: str = ""
+    comment: str | None = None   # a trailing `//` comment, aligned when rendered
+
+
+class _Writer:
+    def __init__(self, measuring: bool = False) -> None:
+        self.lines: list[_Line | None] = []   # None is a blank line
+        self.cur: _Line | None = None
+        self.measuring = measuring            # a probe: lay every group out on one line
+
+    def column(self, space: bool, indent: int) -> int:
+        """Where text put next (with `space`, or on a new line at `indent`) would start."""
+        if self.cur is None:
+            return len(INDENT) * indent
+        start = len(INDENT) * self.cur.indent if self.cur.indent >= 0 else 0
+        return start + len(self.cur.code) + (1 if space and self.cur.code else 0)
+
+    def put(self, text: str, space: bool, indent: int) -> None:
+        if self.cur is None:
+            self.cur = _Line(indent)
+        elif space and self.cur.code:
+            self.cur.code += " "
+        first, *rest = text.split("\n")
+        self.cur.code += first
+        for part in rest:
+            self.lines.append(self.cur)
+            self.cur = _Line(-1, part)
+
+    def trailing(self, comment: str, indent: int) -> None:
+        if self.cur is None or not self.cur.code:
+            self.put(comment, False, indent)
+        else:
+            self.cur.comment = comment
+        self.end()
+
+    def end(self) -> None:
+        if self.cur is not None:
+            self.lines.append(self.cur)
+            self.cur = None
+
+    def blank(self) -> None:
+        self.end()
+        if self.lines and self.lines[-1] is not None:
+            self.lines.append(None)
+
+    def render(self) -> str:
+        self.end()
+        lines = list(self.lines)
+        while lines and lines[-1] is None:
+            lines.pop()
+        texts = [("" if ln is None else (ln.code if ln.indent < 0 else INDENT * ln.indent + ln.code))
+                 for ln in lines]
+        i = 0
+        while i < len(lines):          # align runs of consecutive trailing comments
+            j = i
+            while j < len(lines) and lines[j] is not None and lines[j].comment is not None:
+                j += 1
+            if j == i:
+                i += 1
+                continue
+            column = max(len(texts[k]) for k in range(i, j)) + COMMENT_GAP
+            for k in range(i, j):
+                texts[k] = texts[k].ljust(column) + lines[k].comment
+            i = j
+        return "\n".join(texts) + "\n" if texts else ""
+
+
+SPACE, NOSPACE = Tok("punct", " ", 0, True), Tok("punct", "", 0, False)
+
+
+def _space(a: Tok | None, b: Tok) -> bool:
+    """Whether one space separates token b from the token a written before it."""
+    if a is SPACE:
+        return True
+    if a is None or a is NOSPACE:
+        return False
+    if b.kind == "punct" and b.text in ",:":
+        return False
+    if b.kind == "close":
+        return b.text == "}"
+    if a.kind == "open":
+        return a.text == "{"
+    if a.kind in COMMENTS or b.kind in COMMENTS:
+        return True
+    if (a.kind == "punct" and a.text == "=") or (b.kind == "punct" and b.text == "="):
+        return True
+    if a.kind == "punct" and a.text in ",:":
+        return True
+    if (a.kind == "punct" and a.text in ".^|*") or (b.kind == "punct" and b.text in ".^|*"):
+        return False
+    if b.kind == "open":
+        return not (b.text == "(" and a.kind == "word")
+    if a.kind == "num" and b.kind == "word":
+        return b.ws                     # `50cm` stays as written, `50  cm` becomes `50 cm`
+    if "other" in (a.kind, b.kind):
+        return b.ws
+    return True
+
+
+def _sig(nodes: list[Node], i: int, step: int) -> Node | None:
+    i += step
+    while 0 <= i < len(nodes):
+        n = nodes[i]
+        if not (isinstance(n, Tok) and n.kind in COMMENTS):
+            return n
+        i += step
+    return None
+
+
+def _is_comment(n: Node) -> bool:
+    return isinstance(n, Tok) and n.kind in COMMENTS
+
+
+def _member_start(nodes: list[Node], i: int) -> bool:
+    n = nodes[i]
+    if _is_comment(n):
+        return False
+    nxt, prv = _sig(nodes, i, 1), _sig(nodes, i, -1)
+    colon = isinstance(nxt, Tok) and nxt.kind == "punct" and nxt.text in ":="
+    if isinstance(n, Tok) and n.kind in ("word", "frame") and colon:
+        return True
+    if isinstance(n, Group) and n.open.text == "[" and colon:
+        return True                     # `[orientation]: OrientationFrame`
+    if isinstance(n, Tok) and n.kind == "word" and n.text in UNNAMED_MEMBERS:
+        return not (isinstance(prv, Tok) and (prv.kind == "num" or prv.text in (":", "=", ".", "^")))
+    return False
+
+
+def _entries(nodes: list[Node]) -> list[list[Node]]:
+    """Split the members of a block (or of the file) into entries: members, each with its
+    inline and trailing comments, and comments that stand on lines of their own."""
+    entries: list[list[Node]] = []
+    cur: list[Node] | None = None
+    prefix_only = False                 # cur holds only block comments that lead a member
+    for i, n in enumerate(nodes):
+        if _is_comment(n):
+            if cur is not None and not prefix_only and (n.nl == 0 or not _boundary_after(nodes, i)):
+                cur.append(n)             # inline, trailing, or inside a member
+                continue
+            if cur is not None:
+                entries.append(cur)
+                cur = None
+            nxt = nodes[i + 1] if i + 1 < len(nodes) else None
+            if n.kind == "block" and nxt is not None and not _is_comment(nxt) and nxt.nl == 0:
+                cur, prefix_only = [n], True
+            else:
+                entries.append([n])
+            continue
+        if cur is not None and not prefix_only and _member_start(nodes, i):
+            entries.append(cur)
+            cur = None
+        if cur is None:
+            cur = [n]
+        else:
+            cur.append(n)
+        prefix_only = False
+    if cur is not None:
+        entries.append(cur)
+    return entries
+
+
+def _boundary_after(nodes: list[Node], i: int) -> bool:
+    j = i + 1
+    while j < len(nodes) and _is_comment(nodes[j]):
+        j += 1
+    return j >= len(nodes) or _member_start(nodes, j)
+
+
+def _emit_seq(nodes: list[Node], depth: int, w: _Writer, prev: Tok | None = None) -> None:
+    """Nodes on one line (continuation lines, indented one level more, only after a
+    comment that ends its line or stands on its own)."""
+    first = True
+    for n in nodes:
+        indent = depth if first else depth + 1
+        if isinstance(n, Group):
+            _emit_group(n, depth, w, _space(prev, n.open), indent)
+            prev = n.close
+        elif n.kind in COMMENTS:
+            if n.nl and w.cur is not None and w.cur.code:
+                w.end()
+            if n.kind == "line":
+                w.trailing(n.text, indent)
+            else:
+                w.put(n.text, _space(prev, n), indent)
+            prev = n
+        else:
+            w.put(n.text, _space(prev, n), indent)
+            prev = n
+        first = False
+
+
+def _emit_group(g: Group, depth: int, w: _Writer, space: bool, indent: int) -> None:
+    block = g.open.text == "{"
+    close = g.close.text
+    if not g.items or (not g.multiline and (w.measuring or _fits(g, depth, w, space, indent))):
+        w.put(g.open.text, space, indent)
+        if block:
+            for member in _entries(g.items):
+                _emit_seq(member, depth, w, SPACE)
+            w.put(close, True, indent)
+        else:
+            _emit_seq(g.items, depth, w, NOSPACE)
+            w.put(close, False, indent)
+        return
+    w.put(g.open.text, space, indent)
+    items, i = g.items, 0
+    while i < len(items) and _is_comment(items[i]) and items[i].nl == 0:
+        if items[i].kind == "line":
+            w.trailing(items[i].text, indent)
+            i += 1
+            break
+        w.put(items[i].text, _space(items[i - 1] if i else g.open, items[i]), indent)
+        i += 1
+    w.end()
+    if block:
+        _emit_body(items[i:], depth + 1, w)
+    else:
+        _emit_items(items[i:], depth + 1, w)
+    w.end()
+    w.put(close, False, depth)
+
+
+def _fits(g: Group, depth: int, w: _Writer, space: bool, indent: int) -> bool:
+    """Whether the group laid out on one line ends within MAX_WIDTH columns."""
+    probe = _Writer(measuring=True)
+    _emit_group(g, depth, probe, False, 0)
+    probe.end()
+    if len(probe.lines) != 1:          # a string over several lines: keep it as written
+        return True
+    return w.column(space, indent) + len(probe.lines[0].code) <= MAX_WIDTH
+
+
+def _emit_body(nodes: list[Node], depth: int, w: _Writer) -> None:
+    for k, entry in enumerate(_entries(nodes)):
+        if k and entry[0].nl >= 2:
+            w.blank()
+        w.end()
+        _emit_seq(entry, depth, w)
+        w.end()
+
+
+def _emit_items(nodes: list[Node], depth: int, w: _Writer) -> None:
+    """The comma-separated items of a list or call written over several lines: one item
+    per line, the comma right after the item (before its trailing comments)."""
+    items: list[list[Node]] = [[]]
+    for n in nodes:
+        if isinstance(n, Tok) and n.kind == "punct" and n.text == ",":
+            items.append([])
+        elif _is_comment(n) and n.nl == 0 and not items[-1] and len(items) > 1:
+            items[-2].append(n)          # a comment just after the comma
+        else:
+            items[-1].append(n)
+    for k, item in enumerate(items):
+        last = k == len(items) - 1
+        lead = 0
+        while lead < len(item) and _is_comment(item[lead]):
+            w.end()
+            w.put(item[lead].text, False, depth)
+            w.end()
+            lead += 1
+        body = item[lead:]
+        tail_at = len(body)
+        while tail_at > 0 and _is_comment(body[tail_at - 1]):
+            tail_at -= 1
+        body, tail = body[:tail_at], body[tail_at:]
+        if body:
+            w.end()
+            _emit_seq(body, depth, w)
+        if not last:
+            w.put(",", False, depth + 1)
+        for c in tail:                  # on the item's line, or on lines of their own
+            if c.nl:
+                w.end()
+            if c.kind == "line":
+                w.trailing(c.text, depth)
+            else:
+                w.put(c.text, True, depth)
+        w.end()
+
+
+def _layout(text: str) -> str:
+    w = _Writer()
+    _emit_body(build(tokenize(text)), 0, w)
+    return w.render()
+
+
+_GLUE = re.compile(r" ?([.^*|]) ?")
+
+
+def _signature(text: str) -> tuple[str, list[str]]:
+    """The code tokens (`cm . s` and `cm.s` alike), and the comments, in order (a comment
+    may move across a comma)."""
+    toks = tokenize(text)
+    code = " ".join(t.text for t in toks if t.kind not in COMMENTS)
+    return _GLUE.sub(r"\1", code), [t.text for t in toks if t.kind in COMMENTS]
+
+
+def format_text(text: str) -> str | None:
+    """The canonical layout of one file's text (lines end in `\\n`, with a final newline).
+
+    Returns None when the text has a syntax error (it is left for the user to fix; an
+    editor must not reformat broken text). Never raises on user input: should the layout
+    ever fail to reproduce the input's tokens (a bug), the text is returned unchanged.
+    """
+    try:
+        tx, problem = parse(text)
+        if problem is not None:
+            return None
+        out = _layout(text)
+        if out != text and (_signature(out) != _signature(text) or parse(out)[1] is not None):
+            return text
+        return out
+    except (_Unformattable, RecursionError):
+        return text
+
+
+# ---- the `gddl format` command ----------------------------------------------------------
+def register(subparsers) -> None:
+    """Add `gddl format` to the `gddl` command line (called by gddl_lang.cli)."""
+    p = subparsers.add_parser(
+        "format", help="rewrite .gddl files in the canonical layout",
+        description="Rewrite .gddl files in place in the canonical layout (docs/language.md, "
+                    "'Formatting'). Files with syntax errors are left untouched and reported. "
+                    "Exit codes: 0 done, 1 syntax errors (or files that would change, with --check), "
+                    "2 usage errors.")
+    p.add_argument("paths", nargs="*", help=".gddl files or folders (every .gddl file under them); "
+                   "'-' reads stdin and writes stdout")
+    p.add_argument("--check", action="store_true",
+                   help="write nothing; list the files that would change and exit 1 if there are any")
+    p.add_argument("--diff", action="store_true", help="write nothing; print a unified diff of the changes")
+    p.add_argument("--stdin", action="store_true", help="read stdin and write the result to stdout")
+    p.set_defaults(func=cmd_format)
+
+
+@dataclass
+class _Tally:
+    changed: int = 0
+    unchanged: int = 0
+    failed: int = 0
+
+
+def cmd_format(args) -> int:
+    paths = list(args.paths)
+    use_stdin = args.stdin or paths == ["-"]
+    if use_stdin and [p for p in paths if p != "-"]:
+        _err("gddl format: give either '-' (or --stdin) or paths, not both\n")
+        return 2
+    if use_stdin:
+        return _format_stdin(args)
+    if not paths:
+        _err("gddl format: no paths given (use '-' to read stdin)\n")
+        return 2
+    missing = [p for p in paths if not Path(p).exists()]
+    if missing:
+        _err(f"gddl format: no such file or folder: {', '.join(missing)}\n")
+        return 2
+    from .analysis import discover
+    tally = _Tally()
+    for path in discover(paths):
+        _format_file(path, args, tally)
+    verb = "would be reformatted" if args.check or args.diff else "reformatted"
+    _err(f"{tally.changed} file(s) {verb}, {tally.unchanged} unchanged"
+         + (f", {tally.failed} with errors (left untouched)" if tally.failed else "") + "\n")
+    if tally.failed or (args.check and tally.changed):
+        return 1
+    return 0
+
+
+def _format_file(path: str, args, tally: _Tally) -> None:
+    from .cli import _display_path
+    shown = _display_path(path)
+    try:
+        raw = Path(path).read_bytes().decode("utf-8")
+    except (OSError, UnicodeDecodeError) as err:
+        _out(f"{shown}:1:1: error[syntax-error]: cannot read the file: {err}\n")
+        tally.failed += 1
+        return
+    new = _format_raw(raw, path, _out)
+    if new is None:
+        tally.failed += 1
+        return
+    if new == raw:
+        tally.unchanged += 1
+        return
+    tally.changed += 1
+    if args.diff:
+        _out(_diff(raw, new, shown))
+    if args.check:
+        _out(f"would reformat {shown}\n")
+    if not (args.check or args.diff):
+        try:
+            write_atomic(path, new.encode("utf-8"))
+        except OSError as err:
+            _err(f"gddl format: cannot write {shown}: {err} (the file is unchanged)\n")
+            tally.changed -= 1
+            tally.failed += 1
+
+
+def _format_raw(raw: str, path: str, report) -> str | None:
+    """Format text as read (keeping CRLF line ends if it has them); None after reporting
+    its syntax errors with `report`."""
+    crlf = "\r\n" in raw
+    text = raw.replace("\r\n", "\n") if crlf else raw
+    out = format_text(text)
+    if out is None:
+        from .cli import format_text as diagnostic_text
+        from .source import parse_file
+        diags = [d for d in parse_file(text, path).diagnostics if d.code == "syntax-error"]
+        for d in diags:
+            report(diagnostic_text(d) + "\n")
+        if not diags:
+            report(f"{path}:1:1: error[syntax-error]: syntax error\n")
+        return None
+    return out.replace("\n", "\r\n") if crlf else out
+
+
+def _format_stdin(args) -> int:
+    buffer = getattr(sys.stdin, "buffer", None)
+    try:
+        raw = buffer.read().decode("utf-8") if buffer is not None else sys.stdin.read()
+    except UnicodeDecodeError as err:
+        _err(f"<stdin>:1:1: error[syntax-error]: cannot read stdin: {err}\n")
+        return 1
+    new = _format_raw(raw, "<stdin>", _err)     # stdout is for the text
+    if new is None:
+        if not (args.check or args.diff):
+            _out(raw)                     # broken text passes through unchanged
+        return 1
+    if args.diff and new != raw:
+        _out(_diff(raw, new, "<stdin>"))
+    if args.check:
+        if new != raw:
+            _err("would reformat <stdin>\n")
+            return 1
+        return 0
+    if not args.diff:
+        _out(new)
+    return 0
+
+
+def _diff(old: str, new: str, shown: str) -> str:
+    lines = difflib.unified_diff(old.splitlines(keepends=True), new.splitlines(keepends=True),
+                                 shown, shown)
+    return "".join(line if line.endswith("\n") else line + "\n\\ No newline at end of file\n"
+                   for line in lines)
+
+
+def write_atomic(path: str | os.PathLike, data: bytes) -> None:
+    """Replace the file's content: write a temporary file in the same folder, then
+    os.replace it over the original (keeping its permission bits), so that a crash never
+    leaves a half-written file."""
+    target = Path(path)
+    fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
+        try:
+            os.chmod(tmp, stat.S_IMODE(os.stat(target).st_mode))
+        except OSError:
+            pass
+        os.replace(tmp, target)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+
+
+def _write(stream, text: str) -> None:
+    try:
+        stream.write(text)
+    except UnicodeEncodeError:        # a terminal that cannot show the text: send UTF-8
+        stream.flush()
+        stream.buffer.write(text.encode("utf-8"))
+        stream.flush()
+
+
+def _out(text: str) -> None:
+    _write(sys.stdout, text)
+
+
+def _err(text: str) -> None:
+    _write(sys.stderr, text)

@@ -1,0 +1,1 @@
+"""`gddl-lsp`: the GDDL language server (pygls). The only package that knows LSP."""

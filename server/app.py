@@ -1,0 +1,268 @@
+"""The language server: documents, the workspace analysis kept current, diagnostics.
+
+State lives here; each LSP feature is a module under `server/features/` that registers
+its handlers through `GddlServer.request`, which waits for the first analysis, brings
+the analysis up to date with the text the client sees, and turns any exception into a
+logged message and an empty answer (the server never goes down).
+"""
+from __future__ import annotations
+
+import asyncio
+import fnmatch
+import functools
+import logging
+import time
+import traceback
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+from typing import Any, Callable
+
+from lsprotocol import types as lsp
+from pygls.lsp.server import LanguageServer
+
+from gddl_lang.analysis import STDLIB_PATH, Analysis
+from gddl_lang.source import FileSyntax
+from gddl_lang.workspace import Workspace
+
+from .convert import diagnostic, path_to_uri, uri_to_path
+from .positions import UTF16, Positions, span_range
+from .settings import Settings, from_options
+
+log = logging.getLogger("gddl-lsp")
+VERSION = "0.1.0"
+
+
+class GddlServer(LanguageServer):
+    def __init__(self) -> None:
+        super().__init__("gddl-lsp", VERSION, text_document_sync_kind=lsp.TextDocumentSyncKind.Incremental)
+        self.settings = Settings()
+        self.roots: list[str] = []
+        self.project: Workspace | None = None
+        self.ready = asyncio.Event()
+        self.pending: dict[str, str | None] = {}       # path -> new text (None: gone)
+        self.pending_urdf: set[str] = set()
+        self.versions: dict[str, int | None] = {}      # open documents: path -> version analysed
+        self.open_uris: dict[str, str] = {}            # path -> the client's URI
+        self.last_good: dict[str, Analysis] = {}       # path -> last analysis without syntax errors there
+        self.published: dict[str, tuple] = {}
+        self._timer: asyncio.TimerHandle | None = None
+        self._positions: dict[int, tuple[FileSyntax, Positions]] = {}
+        self.executor = ThreadPoolExecutor(max_workers=1, thread_name_prefix="gddl-load")
+        self.last_update_seconds = 0.0
+        self.watch_dynamic = False
+
+    # -- encoding and positions ----------------------------------------------------------
+    @property
+    def encoding(self) -> str:
+        try:
+            enc = self.project_encoding()
+        except Exception:
+            enc = UTF16
+        return enc
+
+    def workspace_encoding(self) -> str:
+        enc = self.protocol.workspace.position_encoding if self.protocol._workspace else None
+        return str(enc.value if hasattr(enc, "value") else enc or UTF16)
+
+    def positions(self, path: str) -> Positions | None:
+        """Conversions for `path` as the current analysis saw it (None: not a .gddl file)."""
+        analysis = self.analysis
+        fs = analysis.files.get(path) if analysis is not None else None
+        if fs is None:
+            return None
+        cached = self._positions.get(id(fs))
+        if cached is None or cached[0] is not fs:
+            if len(self._positions) > 512:
+                self._positions.clear()
+            cached = (fs, Positions(fs.text, self.encoding, fs.index))
+            self._positions[id(fs)] = cached
+        return cached[1]
+
+    def range(self, span) -> lsp.Range:
+        return span_range(span, self.positions(span.path))
+
+    def location(self, span) -> lsp.Location:
+        return lsp.Location(uri=self.uri(span.path), range=self.range(span))
+
+    def uri(self, path: str) -> str:
+        return self.open_uris.get(path) or path_to_uri(path)
+
+    @property
+    def analysis(self) -> Analysis | None:
+        return self.project.analysis if self.project is not None else None
+
+    # -- requests --------------------------------------------------------------------------
+    def request(self, method: str, options: Any = None, default: Any = None, fresh: bool = True):
+        """Register `fn(params)` for `method`: waits for the workspace, flushes pending
+        edits first when `fresh` (answers must match the client's text), logs failures."""
+        def register(fn: Callable):
+            @self.feature(method, options)
+            @functools.wraps(fn)
+            async def handler(params):
+                try:
+                    await asyncio.wait_for(self.ready.wait(), timeout=120)
+                except asyncio.TimeoutError:
+                    return default
+                try:
+                    if fresh and (self.pending or self.pending_urdf):
+                        self.flush()
+                    return fn(params)
+                except Exception as err:   # never let one request take the server down
+                    self.log_error(f"{method} failed: {type(err).__name__}: {err}")
+                    return default
+            return fn
+        return register
+
+    def show_warning(self, message: str) -> None:
+        self.window_show_message(lsp.ShowMessageParams(type=lsp.MessageType.Warning, message=message))
+
+    def workspace_edit(self, edits_by_path) -> lsp.WorkspaceEdit:
+        """{path: [edit with .span and .new_text]} as a WorkspaceEdit (ranges in each file's text)."""
+        changes = {}
+        for path, edits in edits_by_path.items():
+            changes[self.uri(path)] = [lsp.TextEdit(range=self.range(e.span), new_text=e.new_text) for e in edits]
+        return lsp.WorkspaceEdit(changes=changes)
+
+    def log_error(self, message: str) -> None:
+        log.error("%s\n%s", message, traceback.format_exc())
+        try:
+            self.window_log_message(lsp.LogMessageParams(type=lsp.MessageType.Error, message=message))
+        except Exception:
+            pass
+
+    # -- the workspace -----------------------------------------------------------------------
+    def excluded(self, path: str) -> bool:
+        return any(fnmatch.fnmatch(path, pattern) for pattern in self.settings.exclude)
+
+    def discover(self) -> list[str]:
+        found = set()
+        for root in self.roots:
+            base = Path(root)
+            if not base.is_dir():
+                continue
+            for p in base.rglob("*.gddl"):
+                rel = "/" + p.relative_to(base).as_posix()
+                if p.is_file() and not self.excluded(rel):
+                    found.add(str(p.resolve()))
+        return sorted(found)
+
+    async def load(self) -> None:
+        """The first analysis of every .gddl file under the roots, off the event loop."""
+        loop = asyncio.get_running_loop()
+        started = time.perf_counter()
+        try:
+            project = await loop.run_in_executor(self.executor, self._build)
+        except Exception as err:
+            self.log_error(f"loading the workspace failed: {err}")
+            project = Workspace()
+        self.project = project
+        self.ready.set()
+        self.flush()
+        self.publish_all()
+        log.info("workspace of %d files analysed in %.2f s", len(project.paths()), time.perf_counter() - started)
+
+    def _build(self) -> Workspace:
+        texts = {}
+        for path in self.discover():
+            try:
+                texts[path] = Path(path).read_text(encoding="utf-8")
+            except (OSError, UnicodeDecodeError) as err:
+                log.warning("cannot read %s: %s", path, err)
+        project = Workspace()
+        project.update(texts)
+        return project
+
+    def schedule(self) -> None:
+        """Flush pending changes after the debounce delay (restarted by each edit)."""
+        if self._timer is not None:
+            self._timer.cancel()
+        delay = self.settings.debounce_ms / 1000
+        loop = asyncio.get_event_loop()
+        self._timer = loop.call_later(delay, self._flush_and_publish)
+        log.debug("flush scheduled in %.3f s", delay)
+
+    def _flush_and_publish(self) -> None:
+        self._timer = None
+        try:
+            self.flush()
+        except Exception as err:
+            self.log_error(f"analysis failed: {err}")
+
+    def flush(self) -> None:
+        """Apply pending edits to the workspace and publish what changed."""
+        if self.project is None or not (self.pending or self.pending_urdf):
+            return
+        if self._timer is not None:
+            self._timer.cancel()
+            self._timer = None
+        log.debug("flushing %d changes", len(self.pending))
+        changes, self.pending = self.pending, {}
+        urdf, self.pending_urdf = self.pending_urdf, set()
+        started = time.perf_counter()
+        update = self.project.update(changes, urdf_changed=urdf)
+        self.last_update_seconds = time.perf_counter() - started
+        analysis = update.analysis
+        for path in changes:
+            fs = analysis.files.get(path)
+            if fs is not None and not any(d.code == "syntax-error" for d in fs.diagnostics):
+                self.last_good[path] = analysis
+        self.publish(set(update.changed) | set(changes))
+
+    def publish_all(self) -> None:
+        if self.analysis is not None:
+            for path in self.project.paths():
+                fs = self.analysis.files[path]
+                if not any(d.code == "syntax-error" for d in fs.diagnostics):
+                    self.last_good[path] = self.analysis
+            self.publish(set(self.project.paths()) | set(self.analysis.by_path))
+
+    def publish(self, paths) -> None:
+        analysis = self.analysis
+        for path in sorted(paths):
+            if path == STDLIB_PATH or not path.endswith(".gddl"):
+                continue
+            diags = analysis.by_path.get(path, ()) if path in analysis.files else ()
+            version = self.versions.get(path)
+            key = (diags, version)
+            if self.published.get(path) == key:
+                continue
+            self.published[path] = key
+            items = [diagnostic(d, self.range) for d in diags]
+            self.text_document_publish_diagnostics(lsp.PublishDiagnosticsParams(
+                uri=self.uri(path), diagnostics=items, version=version))
+
+    # -- documents ---------------------------------------------------------------------------
+    def set_text(self, uri: str, text: str | None, version: int | None) -> str | None:
+        path = uri_to_path(uri)
+        if path is None or not path.endswith(".gddl"):
+            return None
+        if text is None:
+            self.open_uris.pop(path, None)
+            self.versions.pop(path, None)
+            disk = Path(path)
+            inside = any(_inside(path, r) for r in self.roots) and not self.excluded(path)
+            text = disk.read_text(encoding="utf-8") if disk.is_file() and inside else None
+        else:
+            self.open_uris[path] = uri
+            self.versions[path] = version
+        self.pending[path] = text
+        return path
+
+    def workspace_document(self, uri: str):
+        """pygls's document (it applies incremental changes in the negotiated encoding)."""
+        try:
+            return self.workspace.get_text_document(uri)
+        except Exception as err:
+            self.log_error(f"no document {uri}: {err}")
+            return None
+
+    def apply_settings(self, options: Any) -> None:
+        self.settings = from_options(options, self.settings)
+
+
+def _inside(path: str, root: str) -> bool:
+    try:
+        Path(path).relative_to(root)
+        return True
+    except ValueError:
+        return False

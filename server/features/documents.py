@@ -1,0 +1,73 @@
+"""Lifecycle and synchronisation: initialise, open/change/close, watched files, settings."""
+from __future__ import annotations
+
+import asyncio
+
+from lsprotocol import types as lsp
+
+from ..convert import uri_to_path
+
+WATCH = ("**/*.gddl", "**/*.urdf")
+
+
+def register(server) -> None:
+    @server.feature(lsp.INITIALIZE)
+    def initialize(params: lsp.InitializeParams) -> None:
+        server.apply_settings(params.initialization_options)
+        roots = [f.uri for f in params.workspace_folders or ()]
+        if not roots and params.root_uri:
+            roots = [params.root_uri]
+        server.roots = [p for p in (uri_to_path(u) for u in roots) if p]
+        server.watch_dynamic = bool(
+            params.capabilities.workspace and params.capabilities.workspace.did_change_watched_files
+            and params.capabilities.workspace.did_change_watched_files.dynamic_registration)
+
+    @server.feature(lsp.INITIALIZED)
+    def initialized(params: lsp.InitializedParams) -> None:
+        asyncio.ensure_future(server.load())
+        if server.watch_dynamic:   # not awaited: loading must not wait for the client's answer
+            server.client_register_capability(lsp.RegistrationParams(registrations=[
+                lsp.Registration(id="gddl-watch", method=lsp.WORKSPACE_DID_CHANGE_WATCHED_FILES,
+                                 register_options=lsp.DidChangeWatchedFilesRegistrationOptions(
+                                     watchers=[lsp.FileSystemWatcher(glob_pattern=g) for g in WATCH]))]))
+
+    @server.feature(lsp.TEXT_DOCUMENT_DID_OPEN)
+    def did_open(params: lsp.DidOpenTextDocumentParams) -> None:
+        doc = params.text_document
+        if server.set_text(doc.uri, doc.text, doc.version) is not None and server.ready.is_set():
+            server.flush()      # an opened file is shown checked at once
+
+    @server.feature(lsp.TEXT_DOCUMENT_DID_CHANGE)
+    def did_change(params: lsp.DidChangeTextDocumentParams) -> None:
+        doc = server.workspace_document(params.text_document.uri)
+        if doc is not None and server.set_text(doc.uri, doc.source, params.text_document.version) is not None:
+            server.schedule()
+
+    @server.feature(lsp.TEXT_DOCUMENT_DID_CLOSE)
+    def did_close(params: lsp.DidCloseTextDocumentParams) -> None:
+        if server.set_text(params.text_document.uri, None, None) is not None:
+            server.schedule()
+
+    @server.feature(lsp.WORKSPACE_DID_CHANGE_WATCHED_FILES)
+    def did_change_watched(params: lsp.DidChangeWatchedFilesParams) -> None:
+        for change in params.changes:
+            path = uri_to_path(change.uri)
+            if path is None:
+                continue
+            if path.endswith(".urdf"):
+                server.pending_urdf.add(path)
+            elif path.endswith(".gddl") and path not in server.open_uris:
+                server.set_text(change.uri, None, None)
+        server.schedule()
+
+    @server.feature(lsp.WORKSPACE_DID_CHANGE_CONFIGURATION)
+    async def did_change_configuration(params: lsp.DidChangeConfigurationParams) -> None:
+        settings = params.settings.get("gddl") if isinstance(params.settings, dict) else None
+        if settings is None:
+            try:
+                result = await server.workspace_configuration_async(
+                    lsp.ConfigurationParams(items=[lsp.ConfigurationItem(section="gddl")]))
+                settings = result[0] if result else None
+            except Exception as err:
+                server.log_error(f"cannot read the gddl settings: {err}")
+        server.apply_settings(settings)

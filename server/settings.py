@@ -1,0 +1,39 @@
+"""Settings the client passes (`initializationOptions`, `workspace/configuration` section
+`gddl`): the same shape as the VS Code extension's `gddl.*` settings."""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import Any
+
+DEFAULT_EXCLUDE = ("**/node_modules/**", "**/.*/**")
+
+
+@dataclass(frozen=True)
+class Settings:
+    debounce_ms: int = 300
+    samples: int = 200
+    seed: int = 0
+    exclude: tuple[str, ...] = DEFAULT_EXCLUDE
+
+
+def _int(value: Any, default: int, low: int, high: int) -> int:
+    try:
+        v = int(value)
+    except (TypeError, ValueError):
+        return default
+    return min(max(v, low), high)
+
+
+def from_options(options: Any, base: Settings = Settings()) -> Settings:
+    """Settings from a client's JSON object; unknown or malformed values keep `base`."""
+    if not isinstance(options, dict):
+        return base
+    diagnostics = options.get("diagnostics") if isinstance(options.get("diagnostics"), dict) else {}
+    plan = options.get("plan") if isinstance(options.get("plan"), dict) else {}
+    exclude = options.get("exclude")
+    return replace(
+        base,
+        debounce_ms=_int(diagnostics.get("debounceMs", base.debounce_ms), base.debounce_ms, 0, 10_000),
+        samples=_int(plan.get("samples", base.samples), base.samples, 1, 100_000),
+        seed=_int(plan.get("seed", base.seed), base.seed, 0, 2**31 - 1),
+        exclude=tuple(str(x) for x in exclude) if isinstance(exclude, list) else base.exclude)

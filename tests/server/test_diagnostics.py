@@ -1,0 +1,65 @@
+"""Diagnostics end to end: every file of the workspace, versions, cross-file re-checks,
+URDF files watched on disk."""
+from __future__ import annotations
+
+import re
+
+from lsprotocol import types as lsp
+
+import pytest
+
+from .conftest import open_doc, replace_all, wait_for_diagnostics
+
+pytestmark = pytest.mark.asyncio(loop_scope="module")
+
+
+async def test_every_workspace_file_gets_diagnostics_without_opening(client, workspace_dir):
+    proto = (workspace_dir / "spray_bottle" / "prototype.gddl").as_uri()
+    diags = await wait_for_diagnostics(client, proto, lambda ds: len(ds) > 0)
+    assert [d.code for d in diags] == ["hand-cannot-perform-task"]
+    assert diags[0].severity == lsp.DiagnosticSeverity.Error
+    task = (workspace_dir / "spray_bottle" / "task.gddl").as_uri()
+    await wait_for_diagnostics(client, task)          # published, empty
+    assert not client.diagnostics[task]
+
+
+async def test_edit_rechecks_dependents_and_clears_on_undo(client, workspace_dir):
+    path = workspace_dir / "spray_bottle" / "affordances.gddl"
+    text = path.read_text()
+    name = re.search(r"^(\w+)\s*:\s*Affordance", text, re.M).group(1)
+    task_uri = (workspace_dir / "spray_bottle" / "task.gddl").as_uri()
+    uri = open_doc(client, path, text, version=1)
+    replace_all(client, uri, text.replace(name, name + "_renamed"), version=2)
+    diags = await wait_for_diagnostics(
+        client, task_uri, lambda ds: any(d.code == "unresolved-reference" for d in ds))
+    assert any(name in d.message for d in diags)
+    replace_all(client, uri, text, version=3)
+    await wait_for_diagnostics(client, task_uri, lambda ds: not ds)
+    client.text_document_did_close(lsp.DidCloseTextDocumentParams(text_document=lsp.TextDocumentIdentifier(uri=uri)))
+
+
+async def test_diagnostics_carry_the_document_version(client, workspace_dir):
+    path = workspace_dir / "spray_bottle" / "samplers.gddl"
+    uri = open_doc(client, path, version=7)
+    broken = path.read_text() + "\nbroken: Object {\n"
+    replace_all(client, uri, broken, version=8)
+    await wait_for_diagnostics(client, uri, lambda ds: any(d.code == "syntax-error" for d in ds))
+    # the client records only the latest; the server sends the version with it
+    replace_all(client, uri, path.read_text(), version=9)
+    await wait_for_diagnostics(client, uri, lambda ds: not ds)
+    client.text_document_did_close(lsp.DidCloseTextDocumentParams(text_document=lsp.TextDocumentIdentifier(uri=uri)))
+
+
+async def test_urdf_change_on_disk_is_watched(client, workspace_dir):
+    urdf = workspace_dir / "spray_bottle" / "urdf" / "spray_bottle.urdf"
+    original = urdf.read_text()
+    task_uri = (workspace_dir / "spray_bottle" / "task.gddl").as_uri()
+    urdf.write_text(original.replace('name="trigger_joint"', 'name="trigger_pivot"'))
+    client.workspace_did_change_watched_files(lsp.DidChangeWatchedFilesParams(changes=[
+        lsp.FileEvent(uri=urdf.as_uri(), type=lsp.FileChangeType.Changed)]))
+    diags = await wait_for_diagnostics(client, task_uri, lambda ds: any("trigger_joint" in d.message for d in ds))
+    assert any(d.code == "unresolved-reference" for d in diags)
+    urdf.write_text(original)
+    client.workspace_did_change_watched_files(lsp.DidChangeWatchedFilesParams(changes=[
+        lsp.FileEvent(uri=urdf.as_uri(), type=lsp.FileChangeType.Changed)]))
+    await wait_for_diagnostics(client, task_uri, lambda ds: not ds)
