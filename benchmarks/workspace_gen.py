@@ -116,11 +116,13 @@ spec_{k}: GraspSpecification {{ manipulator: hand_{k} prototype: prototype_{k} }
 FILE_SIZE = 10_000
 
 
-def generate(folder: Path, total_bytes: int) -> list[Path]:
-    """Write a workspace of about `total_bytes` into `folder`; returns the files."""
+def generate(folder: Path, total_bytes: int, package: str | None = None) -> list[Path]:
+    """Write a workspace of about `total_bytes` into `folder`; returns the files. With
+    `package`, every declaration is in that package (so the workspace can sit beside the
+    examples without name clashes)."""
     folder.mkdir(parents=True, exist_ok=True)
     files = [folder / "common.gddl"]
-    files[0].write_text(HEADER, encoding="utf-8")
+    files[0].write_text(_wrap(HEADER, package), encoding="utf-8")
     k, written, n = 0, len(HEADER), 0
     while written < total_bytes:
         parts, size = [], 0
@@ -130,8 +132,16 @@ def generate(folder: Path, total_bytes: int) -> list[Path]:
             size += len(block)
             k += 1
         path = folder / f"part_{n:04d}.gddl"
-        path.write_text("".join(parts), encoding="utf-8")
+        path.write_text(_wrap("".join(parts), package), encoding="utf-8")
         files.append(path)
         written += size
         n += 1
     return files
+
+
+def _wrap(text: str, package: str | None) -> str:
+    if package is None:
+        return text
+    imports = "".join(line + "\n" for line in text.splitlines() if line.startswith("import "))
+    body = "".join(line + "\n" for line in text.splitlines() if not line.startswith("import "))
+    return f"{imports}package {package} {{\n{body}}}\n"

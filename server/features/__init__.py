@@ -3,6 +3,6 @@ from __future__ import annotations
 
 
 def register_all(server) -> None:
-    from . import documents, navigation, symbols
-    for module in (documents, navigation, symbols):
+    from . import documents, formatting, navigation, symbols
+    for module in (documents, formatting, navigation, symbols):
         module.register(server)

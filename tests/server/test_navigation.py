@@ -132,3 +132,18 @@ async def test_semantic_tokens_and_utf16_positions_after_non_ascii(client, works
     replace_all(client, uri, text, version=3)
     client.text_document_did_close(lsp.DidCloseTextDocumentParams(text_document=lsp.TextDocumentIdentifier(uri=uri)))
     del legend
+
+
+async def test_formatting_is_canonical_and_refused_on_broken_text(client, workspace_dir):
+    path = workspace_dir / "spray_bottle" / "affordances.gddl"
+    text = path.read_text()
+    messy = "\n\n" + text.replace("\n", "   \n").replace("  ", "      ")
+    uri = open_doc(client, path, messy, version=1)
+    opts = lsp.FormattingOptions(tab_size=2, insert_spaces=True)
+    edits = await client.text_document_formatting_async(lsp.DocumentFormattingParams(text_document=doc_id(path), options=opts))
+    assert len(edits) == 1 and edits[0].new_text == text
+    replace_all(client, uri, messy + "\nbroken: Affordance {\n", version=2)
+    edits = await client.text_document_formatting_async(lsp.DocumentFormattingParams(text_document=doc_id(path), options=opts))
+    assert not edits
+    replace_all(client, uri, text, version=3)
+    client.text_document_did_close(lsp.DidCloseTextDocumentParams(text_document=lsp.TextDocumentIdentifier(uri=uri)))
