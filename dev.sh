@@ -36,6 +36,7 @@ case "${1:-}" in
     (cd vscode-extension && npm test)
     bash editors/vim/test/syntax_test.sh
     bash editors/vim/test/lsp_test.sh
+    GDDL_PYTHON="$PWD/.venv/bin/python" bash editors/vim/test/real_lsp_test.sh
     ;;
   *)
     echo "usage: ./dev.sh run|test" >&2; exit 2 ;;

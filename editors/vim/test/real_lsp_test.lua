@@ -1,0 +1,93 @@
+-- Headless Neovim as a real LSP client of gddl-lsp on a copy of the example workspace:
+-- diagnostics arrive, hover answers, definition jumps into the URDF file.
+-- Run by real_lsp_test.sh:  nvim --headless -u NONE -i NONE -n -c 'luafile real_lsp_test.lua'
+local here = vim.fn.fnamemodify(debug.getinfo(1, 'S').source:sub(2), ':p:h')
+local root = vim.fn.fnamemodify(here, ':h')
+local out = assert(os.getenv('GDDL_VIM_TEST_OUT'), 'GDDL_VIM_TEST_OUT must be set')
+local ws = assert(os.getenv('GDDL_TEST_WORKSPACE'), 'GDDL_TEST_WORKSPACE must be set')
+local python = os.getenv('GDDL_PYTHON') or 'python3'
+local results, failed = {}, 0
+
+local function check(ok, what)
+  table.insert(results, (ok and 'ok ' or 'not ok ') .. what)
+  if not ok then
+    failed = failed + 1
+  end
+end
+
+local function clients(bufnr)
+  if vim.lsp.get_clients then
+    return vim.lsp.get_clients({ bufnr = bufnr })
+  end
+  return vim.tbl_values(vim.lsp.buf_get_clients(bufnr))
+end
+
+-- The 0-based (line, UTF-16 column) of the first `marker` in the buffer, plus `delta`.
+local function find(bufnr, marker, delta)
+  for i, line in ipairs(vim.api.nvim_buf_get_lines(bufnr, 0, -1, false)) do
+    local col = line:find(marker, 1, true)
+    if col then
+      return { line = i - 1, character = col - 1 + (delta or 0) }
+    end
+  end
+end
+
+local function request(bufnr, method, position)
+  local params = { textDocument = vim.lsp.util.make_text_document_params(bufnr), position = position }
+  local responses = vim.lsp.buf_request_sync(bufnr, method, params, 20000) or {}
+  for _, r in pairs(responses) do
+    if r.result then
+      return r.result
+    end
+  end
+end
+
+local ok, err = pcall(function()
+  vim.opt.runtimepath:prepend(root)
+  vim.cmd('filetype plugin indent on')
+  require('gddl.lsp').setup({ cmd = { python, '-m', 'server.main', '--stdio' } })
+  vim.cmd('edit ' .. vim.fn.fnameescape(ws .. '/spray_bottle/prototype.gddl'))
+  local proto = vim.api.nvim_get_current_buf()
+  check(vim.wait(20000, function() return #clients(proto) > 0 end, 50), 'gddl-lsp attaches to the buffer')
+
+  local codes = {}
+  local got = vim.wait(60000, function()
+    codes = {}
+    for _, d in ipairs(vim.diagnostic.get(proto)) do
+      table.insert(codes, d.code or (d.user_data and d.user_data.lsp and d.user_data.lsp.code))
+    end
+    return #codes > 0
+  end, 100)
+  check(got and vim.deep_equal(codes, { 'hand-cannot-perform-task' }),
+    'diagnostics: the one deliberate error (' .. table.concat(codes, ',') .. ')')
+
+  vim.cmd('edit ' .. vim.fn.fnameescape(ws .. '/spray_bottle/geometry.gddl'))
+  local geometry = vim.api.nvim_get_current_buf()
+  vim.wait(10000, function() return #clients(geometry) > 0 end, 50)
+  local hover = request(geometry, 'textDocument/hover', find(geometry, '24.75 cm', 1))
+  local text = hover and (hover.contents.value or hover.contents) or ''
+  check(type(text) == 'string' and text:find('0.2475 m', 1, true) ~= nil, 'hover shows the SI value: ' .. tostring(text):gsub('\n', ' '):sub(1, 80))
+
+  vim.cmd('edit ' .. vim.fn.fnameescape(ws .. '/spray_bottle/task.gddl'))
+  local task = vim.api.nvim_get_current_buf()
+  vim.wait(10000, function() return #clients(task) > 0 end, 50)
+  local def = request(task, 'textDocument/definition', find(task, 'trigger_joint', 3))
+  local loc = def and (def[1] or def) or {}
+  local uri = loc.uri or loc.targetUri or ''
+  local range = loc.range or loc.targetSelectionRange or { start = { line = -1 } }
+  local urdf_line = -1
+  for i, line in ipairs(vim.fn.readfile(ws .. '/spray_bottle/urdf/spray_bottle.urdf')) do
+    if line:find('<joint name="trigger_joint"', 1, true) then
+      urdf_line = i - 1
+      break
+    end
+  end
+  check(uri:match('spray_bottle%.urdf$') ~= nil and range.start.line == urdf_line,
+    'definition of trigger_joint is its line in the URDF (' .. uri:sub(-24) .. ':' .. tostring(range.start.line) .. ')')
+end)
+if not ok then
+  check(false, 'no error in the test: ' .. tostring(err))
+end
+table.insert(results, string.format('%d passed, %d failed', #results - failed, failed))
+vim.fn.writefile(results, out)
+vim.cmd(failed == 0 and 'qall!' or 'cquit!')

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Headless Neovim driving the real gddl-lsp (diagnostics, hover, definition into the
+# URDF) on a copy of the example workspace. Exits non-zero on failure or without nvim.
+set -u
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+repo="$(cd "$here/../../.." && pwd)"
+command -v nvim >/dev/null 2>&1 || { echo "real_lsp_test: nvim not installed"; exit 1; }
+python="${GDDL_PYTHON:-$(command -v python3 || command -v python)}"
+ws="$(mktemp -d)"
+out="$(mktemp)"
+cp -r "$repo/examples/spray_bottle" "$repo/examples/hands" "$ws/"
+mkdir "$ws/.git"   # the root marker, so the workspace is the copy, not one folder of it
+(cd "$repo" && GDDL_VIM_TEST_OUT="$out" GDDL_TEST_WORKSPACE="$ws" GDDL_PYTHON="$python" \
+  timeout 180 nvim --headless -u NONE -i NONE -n -c "luafile $here/real_lsp_test.lua" </dev/null >/dev/null 2>&1)
+rc=$?
+echo "== $(nvim --version | head -n 1), real gddl-lsp"
+status=0
+if [ ! -s "$out" ]; then
+  echo "real_lsp_test: nvim exited with $rc and wrote no results"
+  status=1
+else
+  grep '^not ok' "$out" || true
+  summary="$(tail -n 1 "$out")"
+  echo "real lsp: $summary"
+  if [ "$rc" -ne 0 ] || ! grep -q ' 0 failed$' <<<"$summary"; then status=1; fi
+fi
+rm -rf "$ws" "$out"
+exit "$status"
