@@ -50,6 +50,7 @@ class GddlServer(LanguageServer):
         self.executor = ThreadPoolExecutor(max_workers=1, thread_name_prefix="gddl-load")
         self.last_update_seconds = 0.0
         self.watch_dynamic = False
+        self.action_providers: list = []
 
     # -- encoding and positions ----------------------------------------------------------
     @property
@@ -90,6 +91,30 @@ class GddlServer(LanguageServer):
     @property
     def analysis(self) -> Analysis | None:
         return self.project.analysis if self.project is not None else None
+
+    def supports_markdown(self, feature: str) -> bool:
+        """Whether the client renders Markdown in hovers ("hover") or completion docs."""
+        try:
+            td = self.client_capabilities.text_document
+            if feature == "hover":
+                formats = td.hover.content_format if td and td.hover else None
+            else:
+                formats = td.completion.completion_item.documentation_format if td and td.completion and td.completion.completion_item else None
+        except AttributeError:
+            return False
+        return bool(formats) and lsp.MarkupKind.Markdown in formats
+
+    def analysis_for_completion(self, path: str) -> Analysis:
+        """The current analysis, unless this file has a syntax error now: then the last
+        one in which it had none (its names are what the user is most likely typing)."""
+        analysis = self.analysis
+        fs = analysis.files.get(path)
+        broken = fs is None or any(d.code == "syntax-error" for d in fs.diagnostics) or path in self.pending
+        return self.last_good.get(path, analysis) if broken else analysis
+
+    def extra_code_actions(self, path: str, params) -> list:
+        """Code actions beyond quick fixes (the planner adds "Plan grasp")."""
+        return [action for provider in self.action_providers for action in provider(path, params)]
 
     # -- requests --------------------------------------------------------------------------
     def request(self, method: str, options: Any = None, default: Any = None, fresh: bool = True):

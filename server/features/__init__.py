@@ -3,6 +3,6 @@ from __future__ import annotations
 
 
 def register_all(server) -> None:
-    from . import documents, formatting, navigation, symbols
-    for module in (documents, formatting, navigation, symbols):
+    from . import actions, completion, documents, formatting, navigation, symbols
+    for module in (documents, completion, navigation, symbols, actions, formatting):
         module.register(server)

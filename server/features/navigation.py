@@ -25,8 +25,8 @@ def register(server) -> None:
         result = hover_query.hover(server.analysis, *at)
         if result is None:
             return None
-        return lsp.Hover(contents=lsp.MarkupContent(kind=lsp.MarkupKind.Markdown, value=result.markdown),
-                         range=server.range(result.span))
+        kind = lsp.MarkupKind.Markdown if server.supports_markdown("hover") else lsp.MarkupKind.PlainText
+        return lsp.Hover(contents=lsp.MarkupContent(kind=kind, value=result.markdown), range=server.range(result.span))
 
     @server.request(lsp.TEXT_DOCUMENT_DEFINITION)
     def definition(params: lsp.DefinitionParams):

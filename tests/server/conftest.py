@@ -38,7 +38,8 @@ def capabilities(encodings=("utf-16",)) -> lsp.ClientCapabilities:
             hover=lsp.HoverClientCapabilities(content_format=[lsp.MarkupKind.Markdown]),
             document_symbol=lsp.DocumentSymbolClientCapabilities(hierarchical_document_symbol_support=True),
             completion=lsp.CompletionClientCapabilities(
-                completion_item=lsp.ClientCompletionItemOptions(snippet_support=True)),
+                completion_item=lsp.ClientCompletionItemOptions(
+                    snippet_support=True, documentation_format=[lsp.MarkupKind.Markdown])),
             publish_diagnostics=lsp.PublishDiagnosticsClientCapabilities(version_support=True)))
 
 
