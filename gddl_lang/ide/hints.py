@@ -1,0 +1,56 @@
+"""Inlay hints: the SI value after every quantity not written in coherent SI units
+(`10 cm.s^-1` ⟶ 0.1 m/s, `90 deg` ⟶ 1.5708 rad). Quantities whose every unit factor has
+SI factor 1 (`0.1 m`, `9.81 m.s^-2`, `0.5 N.m`) get none, nor do quantities whose units
+do not resolve."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .. import model as m
+from ..analysis import Analysis
+from .completion import _cache
+from .si_text import si_text
+
+ARROW = " ⟶ "
+
+
+@dataclass(frozen=True)
+class Hint:
+    """Show `label` at code-point `offset` (just after the quantity's last unit)."""
+
+    offset: int
+    label: str
+
+
+def inlay_hints(analysis: Analysis, path: str, start: int = 0, end: int | None = None) -> list[Hint]:
+    """Hints for the quantities of `path` that overlap [start, end] (code points)."""
+    fs = analysis.files.get(path)
+    if fs is None:
+        return []
+    end = len(fs.text) if end is None else end
+    cache = _cache(analysis)
+    out = []
+    for q in fs.quantities:
+        if q.span.end < start or q.span.start > end:
+            continue
+        value = analysis.value(q)
+        if value is None:
+            continue
+        factor = _unit_factor(analysis, cache, q)
+        if factor is None or abs(factor - 1.0) <= 1e-12:
+            continue
+        out.append(Hint(q.span.end, ARROW + si_text(value)))
+    out.sort(key=lambda h: h.offset)
+    return out
+
+
+def _unit_factor(analysis: Analysis, cache, q: m.Quantity) -> float | None:
+    """The SI factor of the quantity's unit (1 for coherent SI units)."""
+    factor = 1.0
+    for f in q.factors:
+        decl = analysis.target(f.symbol)
+        info = cache.unit_info(decl) if decl is not None else None
+        if info is None:
+            return None
+        factor *= info[0] ** f.power
+    return factor
