@@ -4,7 +4,7 @@ Runs the real `gddl-lsp` over stdio twice: on the example workspace (spray bottl
 hands), and on the same plus a generated workspace of about 1 MB. For each it prints
 the time from `didChange` of one small file (affordances.gddl) to the
 `publishDiagnostics` of that version (debounce 0), and the round-trip latency of
-completion and hover. Goals, as ratios measured in this one run:
+completion and hover, through a bare JSON-RPC client (no client library's cost). Goals, as ratios measured in this one run:
 
 - edit latency in the 1 MB workspace at most 2x that in the example workspace;
 - completion and hover at most a fifth of one file's full analysis (the example
@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import asyncio
+import json
 import shutil
 import statistics
 import sys
@@ -28,9 +29,6 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from workspace_gen import generate  # noqa: E402
 
-from lsprotocol import types as lsp  # noqa: E402
-from pytest_lsp.client import make_test_lsp_client  # noqa: E402
-
 from gddl_lang.analysis import analyze, discover  # noqa: E402
 
 EXAMPLES = ROOT / "examples"
@@ -42,61 +40,111 @@ def example_copy(dest: Path) -> Path:
     return dest
 
 
-def position(text: str, marker: str, delta: int = 0) -> lsp.Position:
-    at = text.index(marker) + delta
+def position(text: str, marker: str, delta: int = 0) -> dict:
+    at = text.index(marker) + delta       # ASCII text: UTF-16 units are code points
     line = text.count("\n", 0, at)
-    return lsp.Position(line=line, character=at - (text.rfind("\n", 0, at) + 1))
+    return {"line": line, "character": at - (text.rfind("\n", 0, at) + 1)}
+
+
+class RawClient:
+    """A minimal JSON-RPC client over the server's stdio: latencies measured with it are
+    the server's and the pipe's, not a client library's (de)serialisation."""
+
+    def __init__(self, proc) -> None:
+        self.proc = proc
+        self.next_id = 0
+
+    @classmethod
+    async def start(cls) -> "RawClient":
+        proc = await asyncio.create_subprocess_exec(
+            sys.executable, "-m", "server.main", "--stdio", cwd=str(ROOT),
+            stdin=asyncio.subprocess.PIPE, stdout=asyncio.subprocess.PIPE, stderr=asyncio.subprocess.DEVNULL)
+        return cls(proc)
+
+    def send(self, message: dict) -> None:
+        body = json.dumps({"jsonrpc": "2.0", **message}).encode()
+        self.proc.stdin.write(b"Content-Length: %d\r\n\r\n" % len(body) + body)
+
+    async def receive(self) -> dict:
+        length = 0
+        while True:
+            line = (await self.proc.stdout.readline()).strip()
+            if not line:
+                break
+            name, _, value = line.partition(b":")
+            if name.lower() == b"content-length":
+                length = int(value)
+        return json.loads(await self.proc.stdout.readexactly(length))
+
+    async def request(self, method: str, params: dict, on_message=None) -> dict:
+        self.next_id += 1
+        my_id = self.next_id
+        self.send({"id": my_id, "method": method, "params": params})
+        await self.proc.stdin.drain()
+        while True:
+            msg = await self.receive()
+            if msg.get("id") == my_id and "method" not in msg:
+                return msg
+            self.answer(msg)
+            if on_message:
+                on_message(msg)
+
+    def notify(self, method: str, params: dict) -> None:
+        self.send({"method": method, "params": params})
+
+    def answer(self, msg: dict) -> None:
+        if "id" in msg and "method" in msg:          # a request from the server
+            self.send({"id": msg["id"], "result": None})
 
 
 async def measure(root: Path, edits: int, requests: int) -> dict[str, float]:
-    client = make_test_lsp_client()
-    client.feature(lsp.CLIENT_REGISTER_CAPABILITY)(lambda params: None)
-    await client.start_io(sys.executable, "-m", "server.main", "--stdio")
+    client = await RawClient.start()
     started = time.perf_counter()
-    await client.initialize_session(lsp.InitializeParams(
-        capabilities=lsp.ClientCapabilities(), root_uri=root.as_uri(),
-        initialization_options={"diagnostics": {"debounceMs": 0}}))
+    await client.request("initialize", {"processId": None, "rootUri": root.as_uri(), "capabilities": {},
+                                        "initializationOptions": {"diagnostics": {"debounceMs": 0}}})
+    client.notify("initialized", {})
     small = root / "spray_bottle" / "affordances.gddl"
     uri = small.as_uri()
-    while uri not in client.diagnostics:
-        await client.wait_for_notification(lsp.TEXT_DOCUMENT_PUBLISH_DIAGNOSTICS)
+    while True:
+        msg = await client.receive()
+        client.answer(msg)
+        if msg.get("method") == "textDocument/publishDiagnostics" and msg["params"]["uri"] == uri:
+            break
     load = time.perf_counter() - started
     text = small.read_text()
-    client.text_document_did_open(lsp.DidOpenTextDocumentParams(text_document=lsp.TextDocumentItem(
-        uri=uri, language_id="gddl", version=1, text=text)))
-    versions: dict[int, float] = {}
-
-    def on_publish(params):
-        if params.uri == uri and params.version in versions and versions[params.version] < 0:
-            versions[params.version] = time.perf_counter()
+    client.notify("textDocument/didOpen", {"textDocument": {"uri": uri, "languageId": "gddl", "version": 1, "text": text}})
     latencies = []
     for i in range(edits):
         version = i + 2
         edited = text.replace('description: "', f'description: "edit {i} ', 1)
-        versions[version] = -1.0
         sent = time.perf_counter()
-        client.text_document_did_change(lsp.DidChangeTextDocumentParams(
-            text_document=lsp.VersionedTextDocumentIdentifier(uri=uri, version=version),
-            content_changes=[lsp.TextDocumentContentChangeWholeDocument(text=edited)]))
-        while versions[version] < 0:
-            params = await client.wait_for_notification(lsp.TEXT_DOCUMENT_PUBLISH_DIAGNOSTICS)
-            on_publish(params)
-        latencies.append(versions[version] - sent)
+        client.notify("textDocument/didChange", {"textDocument": {"uri": uri, "version": version},
+                                                 "contentChanges": [{"text": edited}]})
+        await client.proc.stdin.drain()
+        while True:
+            msg = await client.receive()
+            client.answer(msg)
+            p = msg.get("params") or {}
+            if msg.get("method") == "textDocument/publishDiagnostics" and p.get("uri") == uri and p.get("version") == version:
+                break
+        latencies.append(time.perf_counter() - sent)
     obj = root / "spray_bottle" / "object.gddl"
     obj_text = obj.read_text()
-    doc = lsp.TextDocumentIdentifier(uri=obj.as_uri())
+    doc = {"uri": obj.as_uri()}
     link_pos = position(obj_text, "link: spray_bottle.", len("link: spray_bottle."))
     hover_pos = position(obj_text, "2.2 cm", 1)
     completion, hover = [], []
     for _ in range(requests):
         t = time.perf_counter()
-        items = await client.text_document_completion_async(lsp.CompletionParams(text_document=doc, position=link_pos))
+        items = await client.request("textDocument/completion", {"textDocument": doc, "position": link_pos})
         completion.append(time.perf_counter() - t)
         t = time.perf_counter()
-        result = await client.text_document_hover_async(lsp.HoverParams(text_document=doc, position=hover_pos))
+        result = await client.request("textDocument/hover", {"textDocument": doc, "position": hover_pos})
         hover.append(time.perf_counter() - t)
-    assert items and result is not None, "completion and hover must answer"
-    await client.shutdown_session()
+    assert items.get("result", {}).get("items") and result.get("result"), "completion and hover must answer"
+    await client.request("shutdown", None)
+    client.notify("exit", None)
+    await client.proc.wait()
     files = len(discover([root]))
     return {"files": files, "load": load, "edit": statistics.median(latencies),
             "completion": statistics.median(completion), "hover": statistics.median(hover)}
