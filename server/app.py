@@ -123,10 +123,12 @@ class GddlServer(LanguageServer):
         def register(fn: Callable):
             @self.feature(method, options)
             @functools.wraps(fn)
-            async def handler(params):
-                try:
-                    await asyncio.wait_for(self.ready.wait(), timeout=120)
-                except asyncio.TimeoutError:
+            def handler(params):
+                # A generator handler: answered at once when the workspace is loaded; else
+                # pygls runs `_wait_ready` and resumes here when it is done.
+                if not self.ready.is_set():
+                    yield self._wait_ready, (), None
+                if not self.ready.is_set():
                     return default
                 try:
                     if fresh and (self.pending or self.pending_urdf):
@@ -147,6 +149,12 @@ class GddlServer(LanguageServer):
         for path, edits in edits_by_path.items():
             changes[self.uri(path)] = [lsp.TextEdit(range=self.range(e.span), new_text=e.new_text) for e in edits]
         return lsp.WorkspaceEdit(changes=changes)
+
+    async def _wait_ready(self) -> None:
+        try:
+            await asyncio.wait_for(self.ready.wait(), timeout=120)
+        except asyncio.TimeoutError:
+            pass
 
     def log_error(self, message: str) -> None:
         log.error("%s\n%s", message, traceback.format_exc())
