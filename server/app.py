@@ -55,14 +55,8 @@ class GddlServer(LanguageServer):
     # -- encoding and positions ----------------------------------------------------------
     @property
     def encoding(self) -> str:
-        try:
-            enc = self.project_encoding()
-        except Exception:
-            enc = UTF16
-        return enc
-
-    def workspace_encoding(self) -> str:
-        enc = self.protocol.workspace.position_encoding if self.protocol._workspace else None
+        """The position encoding negotiated at initialisation (UTF-16 before that)."""
+        enc = self.protocol.workspace.position_encoding if self.protocol._workspace is not None else None
         return str(enc.value if hasattr(enc, "value") else enc or UTF16)
 
     def positions(self, path: str) -> Positions | None:

@@ -22,9 +22,22 @@ def register(server) -> None:
             params.capabilities.workspace and params.capabilities.workspace.did_change_watched_files
             and params.capabilities.workspace.did_change_watched_files.dynamic_registration)
 
+    async def pull_settings() -> None:
+        """The `gddl` section of workspace/configuration, over initializationOptions."""
+        try:
+            result = await server.workspace_configuration_async(
+                lsp.ConfigurationParams(items=[lsp.ConfigurationItem(section="gddl")]))
+            if result and isinstance(result[0], dict):
+                server.apply_settings(result[0])
+        except Exception as err:
+            server.log_error(f"cannot read the gddl settings: {err}")
+
     @server.feature(lsp.INITIALIZED)
     def initialized(params: lsp.InitializedParams) -> None:
         asyncio.ensure_future(server.load())
+        caps = server.client_capabilities.workspace
+        if caps is not None and caps.configuration:
+            asyncio.ensure_future(pull_settings())
         if server.watch_dynamic:   # not awaited: loading must not wait for the client's answer
             server.client_register_capability(lsp.RegistrationParams(registrations=[
                 lsp.Registration(id="gddl-watch", method=lsp.WORKSPACE_DID_CHANGE_WATCHED_FILES,
@@ -64,10 +77,6 @@ def register(server) -> None:
     async def did_change_configuration(params: lsp.DidChangeConfigurationParams) -> None:
         settings = params.settings.get("gddl") if isinstance(params.settings, dict) else None
         if settings is None:
-            try:
-                result = await server.workspace_configuration_async(
-                    lsp.ConfigurationParams(items=[lsp.ConfigurationItem(section="gddl")]))
-                settings = result[0] if result else None
-            except Exception as err:
-                server.log_error(f"cannot read the gddl settings: {err}")
-        server.apply_settings(settings)
+            await pull_settings()
+        else:
+            server.apply_settings(settings)

@@ -46,7 +46,7 @@ def capabilities(encodings=("utf-16",)) -> lsp.ClientCapabilities:
 async def start(client: LanguageClient, root: Path, encodings=("utf-16",), debounce_ms=50):
     if lsp.CLIENT_REGISTER_CAPABILITY not in client.protocol.fm.features:
         client.feature(lsp.CLIENT_REGISTER_CAPABILITY)(lambda params: None)   # as editors accept it
-    await client.initialize_session(lsp.InitializeParams(
+    return await client.initialize_session(lsp.InitializeParams(
         capabilities=capabilities(encodings), root_uri=root.as_uri(),
         workspace_folders=[lsp.WorkspaceFolder(uri=root.as_uri(), name="examples")],
         initialization_options={"diagnostics": {"debounceMs": debounce_ms}}))

@@ -63,3 +63,4 @@ async def test_urdf_change_on_disk_is_watched(client, workspace_dir):
     client.workspace_did_change_watched_files(lsp.DidChangeWatchedFilesParams(changes=[
         lsp.FileEvent(uri=urdf.as_uri(), type=lsp.FileChangeType.Changed)]))
     await wait_for_diagnostics(client, task_uri, lambda ds: not ds)
+
