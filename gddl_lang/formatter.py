@@ -13,15 +13,13 @@ checked against the input (same tokens, still parses) before it is returned.
 from __future__ import annotations
 
 import difflib
-import os
 import re
-import stat
 import sys
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Union
 
+from .files import write_atomic
 from .keywords import BLOCKS
 from .parser import parse
 
@@ -649,30 +647,6 @@ def _diff(old: str, new: str, shown: str) -> str:
                                  shown, shown)
     return "".join(line if line.endswith("\n") else line + "\n\\ No newline at end of file\n"
                    for line in lines)
-
-
-def write_atomic(path: str | os.PathLike, data: bytes) -> None:
-    """Replace the file's content: write a temporary file in the same folder, then
-    os.replace it over the original (keeping its permission bits), so that a crash never
-    leaves a half-written file."""
-    target = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-            f.flush()
-            os.fsync(f.fileno())
-        try:
-            os.chmod(tmp, stat.S_IMODE(os.stat(target).st_mode))
-        except OSError:
-            pass
-        os.replace(tmp, target)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
 
 
 def _write(stream, text: str) -> None:

@@ -20,9 +20,9 @@ that the forces inside it point along the inward normal into the contact.
 """
 from __future__ import annotations
 
+import io
 import math
 import os
-import tempfile
 from pathlib import Path
 from typing import Sequence
 
@@ -30,6 +30,8 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+from gddl_lang.files import write_atomic
 
 Part = tuple[str, np.ndarray, tuple]
 
@@ -118,21 +120,9 @@ def _add(axes, triangles: np.ndarray, colour, alpha: float, shade: bool = True, 
 
 
 def _save_atomically(figure: Figure, target: Path) -> None:
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
-    try:
-        os.chmod(tmp, 0o644)
-        with os.fdopen(fd, "wb") as f:
-            figure.savefig(f, format="png")
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, target)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
-
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format="png")
+    write_atomic(target, buffer.getvalue())
 
 def _bounds(arrays: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
     full = [a for a in arrays if len(a)]

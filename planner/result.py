@@ -16,13 +16,14 @@ from __future__ import annotations
 import json
 import math
 import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 from scipy.spatial.transform import Rotation
+
+from gddl_lang.files import write_atomic
 
 SCHEMA = "gddl-plan/1"
 _NON_FINITE = {"Infinity": math.inf, "-Infinity": -math.inf, "NaN": math.nan}
@@ -243,20 +244,7 @@ def write_json(path: str | os.PathLike, plan: PlanResult) -> None:
     folder is written, flushed and renamed over ``path``."""
     target = Path(path)
     text = json.dumps(to_json(plan), indent=2, allow_nan=False) + "\n"
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent or ".")
-    try:
-        os.chmod(tmp, 0o644)                   # mkstemp makes it private (0600)
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, target)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
+    write_atomic(target, text.encode("utf-8"))
 
 
 def read_json(path: str | os.PathLike) -> PlanResult:

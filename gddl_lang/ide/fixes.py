@@ -25,18 +25,10 @@ from ..diagnostics import Diagnostic
 from ..lower import AFFORDANCE, GRASP, PRIMITIVE
 from ..source import FileSyntax
 from ..span import Span
+from .edits import TextEdit
 from .completion import _tokens, resolve_text, written_form
 
 INDENT = "  "
-
-
-@dataclass(frozen=True)
-class TextEdit:
-    """Replace `span` (code-point offsets of span.path) by `new_text`; an insertion when
-    span.start == span.end."""
-
-    span: Span
-    new_text: str
 
 
 @dataclass(frozen=True)

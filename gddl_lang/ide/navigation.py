@@ -18,6 +18,7 @@ from ..analysis import STDLIB_PATH, Analysis
 from ..binder import _GROUPS, a_kind
 from ..keywords import BASE_DIMENSION_NAMES, BLOCKS, ENUMS, NESTED_TYPES, TOP_LEVEL_TYPES
 from ..span import Span
+from .edits import TextEdit
 from .locate import IDENT, IMPORT, Named, named_at, refs_to, segments, symbol_of
 from .outline import package_blocks
 
@@ -27,12 +28,6 @@ KEYWORDS = frozenset(TOP_LEVEL_TYPES + NESTED_TYPES + BLOCKS + ENUMS + BASE_DIME
 RESERVED = KEYWORDS - {"velocity", "force", "by"}
 _URDF_KINDS = ("robot", "link", "joint")
 _CLOSER = {"{": "}", "[": "]"}
-
-
-@dataclass(frozen=True)
-class TextEdit:
-    span: Span
-    new_text: str
 
 
 @dataclass(frozen=True)

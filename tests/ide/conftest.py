@@ -42,3 +42,19 @@ class Workspace:
 @pytest.fixture(scope="module")
 def ws() -> Workspace:
     return Workspace(analyze(SPRAY_WORKSPACE))
+
+
+@pytest.fixture(scope="module")
+def spray() -> Analysis:
+    """The spray-bottle workspace, analysed once per module."""
+    return analyze(SPRAY_WORKSPACE)
+
+
+def example_path(name: str) -> str:
+    """Absolute path of a file of the spray-bottle workspace by its name (`task.gddl`,
+    `sdh.gddl`), or of an example file by its path under examples/."""
+    for folder in SPRAY_WORKSPACE:
+        p = Path(folder) / name
+        if p.exists():
+            return str(p.resolve())
+    return str((EXAMPLES / name).resolve())

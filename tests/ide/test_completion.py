@@ -4,32 +4,25 @@ from __future__ import annotations
 
 import re
 import time
-from pathlib import Path
 
 import pytest
 
 from gddl_lang import lower
-from gddl_lang.analysis import analyze
 from gddl_lang.keywords import BASE_DIMENSION_NAMES, TOP_LEVEL_TYPES
 from gddl_lang.parser import GRAMMAR
 from gddl_lang.source import parse_file
 from gddl_lang.ide import completion as c
 from gddl_lang.ide.completion import complete, declaration_snippet, plain_text
 
-from ..conftest import EXAMPLES, SPRAY_WORKSPACE
+from .conftest import example_path
 
 
 @pytest.fixture(scope="module")
-def analysis():
-    return analyze(SPRAY_WORKSPACE)
+def analysis(spray):
+    return spray
 
 
-def path_of(name: str) -> str:
-    for folder in SPRAY_WORKSPACE:
-        p = Path(folder) / name
-        if p.exists():
-            return str(p.resolve())
-    return str((EXAMPLES / name).resolve())
+path_of = example_path
 
 
 def text_of(analysis, name: str) -> str:

@@ -3,27 +3,22 @@ removes its diagnostic and adds no new one."""
 from __future__ import annotations
 
 from collections import Counter
-from pathlib import Path
 
 import pytest
 
 from gddl_lang.analysis import analyze
 from gddl_lang.ide.fixes import Fix, TextEdit, fixes
 
+from .conftest import example_path
 from ..conftest import SPRAY_WORKSPACE
 
 
 @pytest.fixture(scope="module")
-def original():
-    return analyze(SPRAY_WORKSPACE)
+def original(spray):
+    return spray
 
 
-def path_of(name: str) -> str:
-    for folder in SPRAY_WORKSPACE:
-        p = Path(folder) / name
-        if p.exists():
-            return str(p.resolve())
-    raise AssertionError(name)
+path_of = example_path
 
 
 def mutate(analysis, name: str, old: str, new: str) -> dict[str, str]:

@@ -1,27 +1,22 @@
 """hints.inlay_hints on the spray-bottle workspace."""
 from __future__ import annotations
 
-from pathlib import Path
 
 import pytest
 
 from gddl_lang.analysis import analyze
 from gddl_lang.ide.hints import Hint, inlay_hints
 
+from .conftest import example_path
 from ..conftest import SPRAY_WORKSPACE
 
 
 @pytest.fixture(scope="module")
-def analysis():
-    return analyze(SPRAY_WORKSPACE)
+def analysis(spray):
+    return spray
 
 
-def path_of(name: str) -> str:
-    for folder in SPRAY_WORKSPACE:
-        p = Path(folder) / name
-        if p.exists():
-            return str(p.resolve())
-    raise AssertionError(name)
+path_of = example_path
 
 
 def hint_after(analysis, name: str, quantity: str, before: str = "") -> Hint | None:

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from gddl_lang import formatter
+from gddl_lang import files, formatter
 from gddl_lang.analysis import analyze, discover
 from gddl_lang.cli import main
 from gddl_lang.formatter import INDENT, format_text
@@ -509,7 +509,7 @@ def test_a_failed_write_keeps_the_original(tmp_path, monkeypatch, capsys):
 
     def fail(src, dst):
         raise OSError("disk full")
-    monkeypatch.setattr(formatter.os, "replace", fail)
+    monkeypatch.setattr(files.os, "replace", fail)
     assert main(["format", str(a)]) == 1
     assert a.read_text(encoding="utf-8") == "p:Point\n"
     assert [p.name for p in tmp_path.iterdir()] == ["a.gddl"]

@@ -1,0 +1,15 @@
+"""Text edits, the result of renames and quick fixes."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..span import Span
+
+
+@dataclass(frozen=True)
+class TextEdit:
+    """Replace `span` (code-point offsets of span.path) by `new_text`; an insertion when
+    span.start == span.end."""
+
+    span: Span
+    new_text: str
