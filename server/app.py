@@ -51,6 +51,7 @@ class GddlServer(LanguageServer):
         self.last_update_seconds = 0.0
         self.watch_dynamic = False
         self.action_providers: list = []
+        self.result_providers: list = []     # path -> extra lsp.Diagnostics (plan results)
 
     # -- encoding and positions ----------------------------------------------------------
     @property
@@ -250,13 +251,18 @@ class GddlServer(LanguageServer):
                 continue
             diags = analysis.by_path.get(path, ()) if path in analysis.files else ()
             version = self.versions.get(path)
-            key = (diags, version)
+            extra = [d for provider in self.result_providers for d in provider(path)]
+            key = (diags, version, tuple((d.message, d.range.start.line) for d in extra))
             if self.published.get(path) == key:
                 continue
             self.published[path] = key
-            items = [diagnostic(d, self.range) for d in diags]
+            items = [diagnostic(d, self.range) for d in diags] + extra
             self.text_document_publish_diagnostics(lsp.PublishDiagnosticsParams(
                 uri=self.uri(path), diagnostics=items, version=version))
+
+    def republish(self, path: str) -> None:
+        self.published.pop(path, None)
+        self.publish({path})
 
     # -- documents ---------------------------------------------------------------------------
     def set_text(self, uri: str, text: str | None, version: int | None) -> str | None:

@@ -14,6 +14,7 @@ class Settings:
     samples: int = 200
     seed: int = 0
     exclude: tuple[str, ...] = DEFAULT_EXCLUDE
+    show_report: bool = True      # open the Markdown report of a plan (window/showDocument)
 
 
 def _int(value: Any, default: int, low: int, high: int) -> int:
@@ -36,4 +37,5 @@ def from_options(options: Any, base: Settings = Settings()) -> Settings:
         debounce_ms=_int(diagnostics.get("debounceMs", base.debounce_ms), base.debounce_ms, 0, 10_000),
         samples=_int(plan.get("samples", base.samples), base.samples, 1, 100_000),
         seed=_int(plan.get("seed", base.seed), base.seed, 0, 2**31 - 1),
-        exclude=tuple(str(x) for x in exclude) if isinstance(exclude, list) else base.exclude)
+        exclude=tuple(str(x) for x in exclude) if isinstance(exclude, list) else base.exclude,
+        show_report=plan["showReport"] if isinstance(plan.get("showReport"), bool) else base.show_report)

@@ -33,7 +33,8 @@ def capabilities(encodings=("utf-16",)) -> lsp.ClientCapabilities:
         workspace=lsp.WorkspaceClientCapabilities(
             did_change_watched_files=lsp.DidChangeWatchedFilesClientCapabilities(dynamic_registration=True),
             configuration=True),
-        window=lsp.WindowClientCapabilities(work_done_progress=True),
+        window=lsp.WindowClientCapabilities(work_done_progress=True,
+                                           show_document=lsp.ShowDocumentClientCapabilities(support=True)),
         text_document=lsp.TextDocumentClientCapabilities(
             hover=lsp.HoverClientCapabilities(content_format=[lsp.MarkupKind.Markdown]),
             document_symbol=lsp.DocumentSymbolClientCapabilities(hierarchical_document_symbol_support=True),

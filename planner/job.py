@@ -1,0 +1,82 @@
+"""A plan run as a separate process for an editor: `python -m planner.job REQUEST.json`.
+
+The request (JSON): `{"roots": [...], "overlays": {path: text}, "spec": name,
+"samples": N, "seed": S, "out": result.json, "report": report.md | null}`; overlays are
+the editor's unsaved texts. The job prints one JSON event per line on stdout:
+`{"event": "begin", "total": N}`, `{"event": "progress", "done": d, "total": N}`, and
+last one of `{"event": "done", "result": path, "report": path, "summary": {...}}`,
+`{"event": "refused", "message": ..., "diagnostics": [...]}` (the specification has
+errors), `{"event": "failed", "message": ...}`. Cancel it by killing its process group.
+"""
+from __future__ import annotations
+
+import json
+import sys
+import time
+import traceback
+from pathlib import Path
+
+from gddl_lang.analysis import analyze
+from gddl_lang.files import write_atomic
+from planner.plan import PlanError, plan
+from planner.problem import ProblemError, build_problem
+from planner.report import markdown_report, summary
+from planner.result import to_json
+from planner.scene import scene_json
+
+PROGRESS_INTERVAL = 0.1    # seconds between progress events
+
+
+def emit(event: str, **fields) -> None:
+    sys.stdout.write(json.dumps({"event": event, **fields}) + "\n")
+    sys.stdout.flush()
+
+
+def run(request: dict) -> int:
+    analysis = analyze(request.get("roots", ()), overlays=request.get("overlays") or None)
+    spec = request["spec"]
+    built = build_problem(analysis, spec, request.get("roots", ()))
+    if isinstance(built, ProblemError):
+        emit("refused", message=built.reason,
+             diagnostics=[{"path": d.span.path, "line": d.span.line + 1, "code": d.code, "message": d.message}
+                          for d in built.diagnostics])
+        return 2
+    samples, seed = int(request.get("samples", 100)), int(request.get("seed", 0))
+    emit("begin", total=samples)
+    last = [0.0]
+
+    def progress(done: int, total: int) -> None:
+        now = time.monotonic()
+        if now - last[0] >= PROGRESS_INTERVAL or done == total:
+            last[0] = now
+            emit("progress", done=done, total=total)
+    try:
+        result = plan(analysis, spec, samples=samples, seed=seed, workers=int(request.get("workers", 1)),
+                      progress=progress, problem=built)
+    except PlanError as err:
+        emit("refused", message=str(err), diagnostics=[])
+        return 2
+    data = to_json(result)
+    data["scene"] = scene_json(built, result.grasps)
+    out = Path(request["out"])
+    out.parent.mkdir(parents=True, exist_ok=True)
+    write_atomic(out, (json.dumps(data, indent=1, allow_nan=False) + "\n").encode("utf-8"))
+    report = request.get("report")
+    if report:
+        write_atomic(report, markdown_report(result).encode("utf-8"))
+    emit("done", result=str(out), report=report, summary=summary(result))
+    return 0 if any(g.passed for g in result.grasps) else 1
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = sys.argv[1:] if argv is None else argv
+    try:
+        request = json.loads(Path(args[0]).read_text(encoding="utf-8"))
+        return run(request)
+    except Exception as err:   # reported to the editor, which shows it
+        emit("failed", message=f"{type(err).__name__}: {err}", trace=traceback.format_exc(limit=5))
+        return 3
+
+
+if __name__ == "__main__":
+    sys.exit(main())

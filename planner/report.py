@@ -1,0 +1,82 @@
+"""A plan result in words: the summary the editor shows, and a readable Markdown report."""
+from __future__ import annotations
+
+import math
+from collections import Counter
+from typing import Any
+
+from planner.result import GraspResult, PlanResult
+
+
+def _value(g: GraspResult, *names: str) -> float | None:
+    for c in g.criteria:
+        if c.criterion in names and c.value is not None and math.isfinite(c.value):
+            return float(c.value)
+    return None
+
+
+def summary(plan: PlanResult) -> dict[str, Any]:
+    """Counts and bests: feasible grasps (passing every criterion), candidates, the best
+    epsilon and task scale among them (or among all when none passes), and the criteria
+    that failed most often, as "task: criterion" with counts."""
+    passed = [g for g in plan.grasps if g.passed]
+    pool = passed or list(plan.grasps)
+    eps = [v for g in pool if (v := _value(g, "EpsilonQuality", "ForceClosure")) is not None]
+    tws = [v for g in pool if (v := _value(g, "TaskWrenchSpace")) is not None]
+    failed = Counter(f"{c.task}: {c.criterion}" for g in plan.grasps for c in g.criteria if not c.passed)
+    return {"specification": plan.specification, "samples": plan.samples, "candidates": plan.candidates,
+            "feasible": len(passed), "best_epsilon": max(eps) if eps else None,
+            "best_task_scale": max(tws) if tws else None,
+            "most_failed": [[name, n] for name, n in failed.most_common(3)]}
+
+
+def summary_text(s: dict[str, Any]) -> str:
+    """One line: `3 of 40 candidates pass every criterion; best epsilon 0.12, task scale
+    1.4; failed most: carry: ForceClosure (12)`."""
+    parts = [f"{s['feasible']} of {s['candidates']} candidate grasps pass every criterion"]
+    bests = []
+    if s.get("best_epsilon") is not None:
+        bests.append(f"best epsilon {s['best_epsilon']:.3g}")
+    if s.get("best_task_scale") is not None:
+        bests.append(f"task scale {s['best_task_scale']:.3g}")
+    if bests:
+        parts.append(", ".join(bests))
+    if s.get("most_failed"):
+        parts.append("failed most: " + ", ".join(f"{name} ({n})" for name, n in s["most_failed"]))
+    return "; ".join(parts)
+
+
+def markdown_report(plan: PlanResult, rows: int = 10) -> str:
+    s = summary(plan)
+    out = [f"# Plan of `{plan.specification}`", "",
+           f"Hand `{plan.hand}`, object `{plan.object}`; {plan.samples} samples, seed {plan.seed}.", "",
+           summary_text(s) + ".", ""]
+    if not plan.grasps:
+        out.append("No sample led to a grasp with contacts.")
+        return "\n".join(out) + "\n"
+    out += ["## Ranked grasps", "", "| rank | passes | score | epsilon | task scale | contacts | failing |",
+            "| --- | --- | --- | --- | --- | --- | --- |"]
+    for g in plan.grasps[:rows]:
+        eps, tws = _value(g, "EpsilonQuality", "ForceClosure"), _value(g, "TaskWrenchSpace")
+        failing = ", ".join(f"{c.task}: {c.criterion}" for c in g.criteria if not c.passed) or "-"
+        out.append(f"| {g.rank} | {'yes' if g.passed else 'no'} | {g.score:.3g} | {_fmt(eps)} | {_fmt(tws)} "
+                   f"| {len(g.contacts)} | {failing} |")
+    best = plan.grasps[0]
+    p = best.wrist_pose[:3, 3]
+    out += ["", f"## Best grasp (rank {best.rank}, {best.choice})", "",
+            f"Wrist position in the object frame: ({p[0]:.4f}, {p[1]:.4f}, {p[2]:.4f}) m.", "",
+            "| task | criterion | value | threshold | verdict | reason |", "| --- | --- | --- | --- | --- | --- |"]
+    for c in best.criteria:
+        out.append(f"| {c.task} | {c.criterion} | {_fmt(c.value)} | {_fmt(c.threshold)} | "
+                   f"{'pass' if c.passed else 'FAIL'} | {c.reason or ''} |")
+    out += ["", "| hand link | object link | regions | point (m) |", "| --- | --- | --- | --- |"]
+    for c in best.contacts:
+        out.append(f"| {c.hand_link} | {c.object_link} | {', '.join(c.regions) or '-'} | "
+                   f"({c.point[0]:.4f}, {c.point[1]:.4f}, {c.point[2]:.4f}) |")
+    out += ["", "| joint | value |", "| --- | --- |"]
+    out += [f"| {name} | {value:.4f} |" for name, value in best.joints.items()]
+    return "\n".join(out) + "\n"
+
+
+def _fmt(v: float | None) -> str:
+    return "-" if v is None else f"{v:.3g}"

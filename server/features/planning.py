@@ -1,0 +1,282 @@
+""""Plan grasp": a code lens and a code action on every GraspSpecification, and the
+command `gddl.planGrasp` that runs the planner in a separate process (`planner.job`),
+reports work-done progress, honours cancellation, writes the result to the workspace's
+`.gddl/results/` folder and shows the last result on the specification."""
+from __future__ import annotations
+
+import asyncio
+import json
+import os
+import signal
+import sys
+import tempfile
+import uuid
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from lsprotocol import types as lsp
+
+from gddl_lang import model as m
+from gddl_lang.diagnostics import ERROR
+
+from ..convert import path_to_uri, uri_to_path
+
+COMMAND = "gddl.planGrasp"
+KILL_GRACE = 0.3      # seconds between SIGTERM and SIGKILL of a cancelled plan
+
+
+@dataclass
+class Run:
+    spec: str
+    process: asyncio.subprocess.Process | None = None
+    cancelled: bool = False
+    events: list = field(default_factory=list)
+
+
+def register(server) -> None:
+    server.plans = {}           # spec qname -> Run (running)
+    server.plan_results = {}    # spec qname -> the last "done" event
+    server.result_providers.append(lambda path: result_diagnostics(server, path))
+
+    def specs_in(path: str) -> list[m.SpecificationDecl]:
+        analysis = server.analysis
+        if analysis is None or path not in analysis.files:
+            return []
+        return [d for _, d in analysis.files[path].decls if isinstance(d, m.SpecificationDecl)]
+
+    def command_for(path: str, spec: m.SpecificationDecl, title: str = "Plan grasp") -> lsp.Command:
+        args = {"uri": server.uri(path), "name": spec.qname,
+                "samples": server.settings.samples, "seed": server.settings.seed}
+        return lsp.Command(title=title, command=COMMAND, arguments=[args])
+
+    @server.request(lsp.TEXT_DOCUMENT_CODE_LENS, default=[])
+    def code_lens(params: lsp.CodeLensParams):
+        path = uri_to_path(params.text_document.uri)
+        lenses = []
+        for spec in specs_in(path):
+            title = "Planning…" if spec.qname in server.plans else "Plan grasp"
+            lenses.append(lsp.CodeLens(range=server.range(spec.name_span), command=command_for(path, spec, title)))
+        return lenses
+
+    def plan_actions(path: str, params: lsp.CodeActionParams) -> list:
+        out = []
+        for spec in specs_in(path):
+            r = server.range(spec.span)
+            if (r.start.line, r.start.character) <= (params.range.end.line, params.range.end.character) and \
+                    (params.range.start.line, params.range.start.character) <= (r.end.line, r.end.character):
+                out.append(lsp.CodeAction(title=f"Plan grasp: {spec.name}", kind=lsp.CodeActionKind.Empty,
+                                          command=command_for(path, spec)))
+        return out
+    server.action_providers.append(plan_actions)
+
+    @server.command(COMMAND)
+    async def plan_grasp(*args):
+        try:
+            return await run_plan(server, args[0] if args else {})
+        except asyncio.CancelledError:
+            raise
+        except Exception as err:     # never down: the command fails with a message
+            server.log_error(f"{COMMAND} failed: {type(err).__name__}: {err}")
+            return {"status": "failed", "message": str(err), "result": None}
+
+
+def outcome(server, status: str, message: str, result: str | None = None, level=lsp.MessageType.Info) -> dict:
+    server.window_show_message(lsp.ShowMessageParams(type=level, message=message))
+    return {"status": status, "message": message, "result": result}
+
+
+async def run_plan(server, arg) -> dict:
+    if not isinstance(arg, dict) or not isinstance(arg.get("name"), str):
+        return outcome(server, "refused", f"{COMMAND} needs {{uri, name}}", level=lsp.MessageType.Error)
+    await server._wait_ready()
+    server.flush()
+    analysis = server.analysis
+    path = uri_to_path(arg["uri"]) if isinstance(arg.get("uri"), str) else None
+    spec = _find(analysis, arg["name"], path)
+    if spec is None:
+        return outcome(server, "refused", f"no GraspSpecification '{arg['name']}' in the workspace",
+                       level=lsp.MessageType.Warning)
+    path = spec.span.path
+    errors = _errors(analysis, spec)
+    if errors:
+        first = errors[0]
+        where = f"{Path(first.span.path).name}:{first.span.line + 1}"
+        return outcome(server, "refused", f"'{spec.name}' has {len(errors)} error(s) to fix before planning; "
+                       f"first: {where}: {first.message}", level=lsp.MessageType.Warning)
+    if spec.qname in server.plans:
+        return outcome(server, "refused", f"a plan of '{spec.name}' is already running", level=lsp.MessageType.Warning)
+    samples = max(1, _int(arg.get("samples"), server.settings.samples))
+    seed = max(0, _int(arg.get("seed"), server.settings.seed))
+    folder = results_folder(server, path)
+    out, report = folder / f"{_file_name(spec.qname)}.json", folder / f"{_file_name(spec.qname)}.md"
+    run = Run(spec.qname)
+    server.plans[spec.qname] = run
+    token = str(uuid.uuid4())
+    progress = _progress_supported(server)
+    try:
+        if progress:
+            await server.work_done_progress.create_async(token)
+            server.work_done_progress.begin(token, lsp.WorkDoneProgressBegin(
+                title=f"Plan grasp: {spec.name}", message=f"{samples} samples", percentage=0, cancellable=True))
+        done = await _execute(server, run, token if progress else None, {
+            "roots": server.roots or [str(Path(path).parent)], "overlays": _overlays(server), "spec": spec.qname,
+            "samples": samples, "seed": seed, "out": str(out), "report": str(report)})
+    finally:
+        server.plans.pop(spec.qname, None)
+    return _finish(server, spec, run, done, token if progress else None)
+
+
+async def _execute(server, run: Run, token, request: dict) -> dict | None:
+    """Run the job; returns its last event (None when cancelled or silent)."""
+    fd, request_path = tempfile.mkstemp(prefix="gddl-plan-", suffix=".json")
+    with os.fdopen(fd, "w", encoding="utf-8") as f:
+        json.dump(request, f)
+    try:
+        run.process = await asyncio.create_subprocess_exec(
+            sys.executable, "-m", "planner.job", request_path, stdout=asyncio.subprocess.PIPE,
+            stderr=asyncio.subprocess.DEVNULL, start_new_session=True, cwd=str(Path(__file__).resolve().parents[2]))
+        cancel = asyncio.wrap_future(server.work_done_progress.tokens[token]) if token else asyncio.Future()
+        last = None
+        while True:
+            reader = asyncio.ensure_future(run.process.stdout.readline())
+            finished, _ = await asyncio.wait({reader, cancel}, return_when=asyncio.FIRST_COMPLETED)
+            if cancel in finished or reader not in finished:
+                reader.cancel()
+                run.cancelled = True
+                await _kill(run.process)
+                return None
+            line = reader.result()
+            if not line:
+                break
+            try:
+                event = json.loads(line)
+            except ValueError:
+                continue
+            run.events.append(event)
+            last = event
+            if event.get("event") == "progress" and token:
+                total = max(int(event.get("total") or 1), 1)
+                server.work_done_progress.report(token, lsp.WorkDoneProgressReport(
+                    message=f"{event['done']} of {total} candidates simulated",
+                    percentage=int(100 * int(event["done"]) / total)))
+        await run.process.wait()
+        return last
+    except asyncio.CancelledError:    # the request itself was cancelled ($/cancelRequest)
+        run.cancelled = True
+        if run.process is not None:
+            await _kill(run.process)
+        raise
+    finally:
+        os.unlink(request_path)
+
+
+async def _kill(process: asyncio.subprocess.Process) -> None:
+    """Stop the job and the worker processes it started (its own process group)."""
+    for sig in (signal.SIGTERM, signal.SIGKILL):
+        try:
+            os.killpg(process.pid, sig)
+        except (ProcessLookupError, PermissionError):
+            return
+        try:
+            await asyncio.wait_for(process.wait(), KILL_GRACE)
+            return
+        except asyncio.TimeoutError:
+            continue
+
+
+def _finish(server, spec, run: Run, done: dict | None, token) -> dict:
+    def end(message: str) -> None:
+        if token:
+            server.work_done_progress.end(token, lsp.WorkDoneProgressEnd(message=message))
+    if run.cancelled:
+        end("cancelled")
+        return outcome(server, "cancelled", f"planning '{spec.name}' was cancelled")
+    kind = (done or {}).get("event")
+    if kind == "done":
+        from planner.report import summary_text
+        text = f"{spec.name}: {summary_text(done['summary'])}"
+        end(text)
+        server.plan_results[spec.qname] = done
+        server.republish(spec.span.path)
+        report = done.get("report")
+        if report and server.settings.show_report and _show_document_supported(server):
+            server.window_show_document(lsp.ShowDocumentParams(uri=path_to_uri(report), take_focus=True))
+        return outcome(server, "done", text, done["result"])
+    if kind == "refused":
+        end("refused")
+        return outcome(server, "refused", f"'{spec.name}' cannot be planned: {done.get('message')}",
+                       level=lsp.MessageType.Warning)
+    end("failed")
+    message = (done or {}).get("message") or "the planner stopped without a result"
+    return outcome(server, "failed", f"planning '{spec.name}' failed: {message}", level=lsp.MessageType.Error)
+
+
+def result_diagnostics(server, path: str) -> list[lsp.Diagnostic]:
+    """An information diagnostic on each specification of `path` with a last result."""
+    from planner.report import summary_text
+    analysis = server.analysis
+    fs = analysis.files.get(path) if analysis is not None else None
+    out = []
+    for _, decl in fs.decls if fs is not None else ():
+        done = server.plan_results.get(decl.qname) if isinstance(decl, m.SpecificationDecl) else None
+        if done:
+            out.append(lsp.Diagnostic(
+                range=server.range(decl.name_span), severity=lsp.DiagnosticSeverity.Information,
+                code="plan-result", source="gddl plan",
+                message=f"last plan: {summary_text(done['summary'])} ({Path(done['result']).name})",
+                data={"result": done["result"]}))
+    return out
+
+
+def results_folder(server, path: str) -> Path:
+    """`.gddl/results/` in the workspace folder that holds `path` (else beside it)."""
+    for root in server.roots:
+        try:
+            Path(path).relative_to(root)
+            return Path(root) / ".gddl" / "results"
+        except ValueError:
+            continue
+    return Path(path).parent / ".gddl" / "results"
+
+
+def _find(analysis, name: str, path: str | None) -> m.SpecificationDecl | None:
+    found = [d for d in analysis.decls(m.SpecificationDecl) if d.qname == name or d.name == name]
+    if path is not None and len(found) > 1:
+        found = [d for d in found if d.span.path == path] or found
+    return found[0] if found else None
+
+
+def _errors(analysis, spec) -> list:
+    from planner.problem import specification_errors
+    return [d for d in specification_errors(analysis, spec) if d.severity == ERROR]
+
+
+def _overlays(server) -> dict[str, str]:
+    """The open documents' texts: the plan sees what the user sees, saved or not."""
+    out = {}
+    for path, uri in server.open_uris.items():
+        doc = server.workspace_document(uri)
+        if doc is not None:
+            out[path] = doc.source
+    return out
+
+
+def _progress_supported(server) -> bool:
+    window = server.client_capabilities.window
+    return bool(window and window.work_done_progress)
+
+
+def _show_document_supported(server) -> bool:
+    window = server.client_capabilities.window
+    return bool(window and window.show_document and window.show_document.support)
+
+
+def _int(value, default: int) -> int:
+    try:
+        return int(value) if value is not None else default
+    except (TypeError, ValueError):
+        return default
+
+
+def _file_name(qname: str) -> str:
+    return "".join(ch if ch.isalnum() or ch in "._-" else "_" for ch in qname)

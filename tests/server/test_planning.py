@@ -1,0 +1,119 @@
+"""Plan grasp from the editor: code lens and action, progress, the result file and its
+diagnostic, refusal on errors, cancellation within a second, a responsive server."""
+from __future__ import annotations
+
+import ast
+import asyncio
+import json
+import os
+import time
+from pathlib import Path
+
+import pytest
+from lsprotocol import types as lsp
+
+from .conftest import position_of, wait_for_diagnostics
+
+pytestmark = pytest.mark.asyncio(loop_scope="module")
+SPEC = "sdh_spray_with_spray_bottle"
+
+
+def job_pids() -> list[int]:
+    """Processes running planner.job (the server's plan jobs)."""
+    out = []
+    for entry in os.listdir("/proc"):
+        if entry.isdigit():
+            try:
+                cmd = Path(f"/proc/{entry}/cmdline").read_bytes().split(b"\0")
+            except OSError:
+                continue
+            if b"planner.job" in cmd:
+                out.append(int(entry))
+    return out
+
+
+def plan_args(workspace_dir, name, samples):
+    uri = (workspace_dir / "spray_bottle" / "prototype.gddl").as_uri()
+    return lsp.ExecuteCommandParams(command="gddl.planGrasp",
+                                    arguments=[{"uri": uri, "name": name, "samples": samples, "seed": 0}])
+
+
+async def test_code_lens_on_every_specification(client, workspace_dir):
+    path = workspace_dir / "spray_bottle" / "prototype.gddl"
+    lenses = await client.text_document_code_lens_async(lsp.CodeLensParams(
+        text_document=lsp.TextDocumentIdentifier(uri=path.as_uri())))
+    names = sorted(lens.command.arguments[0]["name"] for lens in lenses)
+    assert names == ["gripper_spray_with_spray_bottle", SPEC]
+    assert all(lens.command.command == "gddl.planGrasp" and lens.command.title == "Plan grasp" for lens in lenses)
+    text = path.read_text()
+    at = position_of(text, SPEC)
+    actions = await client.text_document_code_action_async(lsp.CodeActionParams(
+        text_document=lsp.TextDocumentIdentifier(uri=path.as_uri()), range=lsp.Range(start=at, end=at),
+        context=lsp.CodeActionContext(diagnostics=[])))
+    plan = [a for a in actions if "Plan grasp" in a.title]
+    assert len(plan) == 1
+    # lsprotocol 2025.0.0 decodes a CodeAction that carries a command as a Command whose
+    # `command` is the text of the CodeAction's command object: read it back
+    command = plan[0].command
+    if isinstance(command, str) and command.startswith("{"):
+        command = ast.literal_eval(command)
+    if isinstance(command, dict):
+        command = lsp.Command(title=command["title"], command=command["command"], arguments=command["arguments"])
+    assert command.command == "gddl.planGrasp" and command.arguments[0]["name"] == SPEC
+
+
+async def test_plan_reports_progress_and_writes_a_feasible_result(client, workspace_dir):
+    before = set(client.progress_reports)
+    result = await client.workspace_execute_command_async(plan_args(workspace_dir, SPEC, 12))
+    assert result["status"] == "done", result
+    data = json.loads(Path(result["result"]).read_text())
+    assert Path(result["result"]).parent == workspace_dir / ".gddl" / "results"
+    assert data["schema"] == "gddl-plan/1" and any(g["passed"] for g in data["grasps"])
+    assert data["scene"]["object"] and len(data["scene"]["hands"]) == len(data["grasps"])
+    (token,) = set(client.progress_reports) - before
+    kinds = [type(v).__name__ for v in client.progress_reports[token]]
+    assert kinds[0] == "WorkDoneProgressBegin" and kinds[-1] == "WorkDoneProgressEnd"
+    reports = [v for v in client.progress_reports[token] if isinstance(v, lsp.WorkDoneProgressReport)]
+    assert reports and reports[-1].percentage == 100
+    assert "pass every criterion" in client.progress_reports[token][-1].message
+    uri = (workspace_dir / "spray_bottle" / "prototype.gddl").as_uri()
+    diags = await wait_for_diagnostics(client, uri, lambda ds: any(d.code == "plan-result" for d in ds))
+    info = next(d for d in diags if d.code == "plan-result")
+    assert info.severity == lsp.DiagnosticSeverity.Information and "last plan" in info.message
+    assert any(doc.uri.endswith(".md") for doc in client.shown_documents)   # the report, for Neovim
+
+
+async def test_refused_when_the_specification_has_errors(client, workspace_dir):
+    result = await client.workspace_execute_command_async(plan_args(workspace_dir, "gripper_spray_with_spray_bottle", 5))
+    assert result["status"] == "refused"
+    assert "error" in result["message"] and "cannot perform" in result["message"]
+    assert not job_pids()
+
+
+async def test_cancel_stops_the_planner_within_a_second_and_hover_answers_meanwhile(client, workspace_dir):
+    before = set(client.progress_reports)
+    task = asyncio.ensure_future(client.workspace_execute_command_async(plan_args(workspace_dir, SPEC, 5000)))
+    token = None
+    deadline = time.monotonic() + 60
+    while token is None or not any(isinstance(v, lsp.WorkDoneProgressReport) for v in client.progress_reports[token]):
+        assert time.monotonic() < deadline, "no progress report"
+        await client.wait_for_notification(lsp.PROGRESS)
+        new = set(client.progress_reports) - before
+        token = next(iter(new)) if new else None
+    assert job_pids(), "the planner runs in its own process"
+    # the server stays responsive while the plan runs
+    geometry = workspace_dir / "spray_bottle" / "geometry.gddl"
+    t = time.monotonic()
+    hover = await asyncio.wait_for(client.text_document_hover_async(lsp.HoverParams(
+        text_document=lsp.TextDocumentIdentifier(uri=geometry.as_uri()),
+        position=position_of(geometry.read_text(), "24.75 cm", 1))), 5)
+    assert hover is not None and time.monotonic() - t < 2
+    again = await client.workspace_execute_command_async(plan_args(workspace_dir, SPEC, 5))
+    assert again["status"] == "refused" and "already running" in again["message"]
+    cancelled_at = time.monotonic()
+    client.window_work_done_progress_cancel(lsp.WorkDoneProgressCancelParams(token=token))
+    while job_pids():
+        assert time.monotonic() - cancelled_at < 1.0, "the planner process is still running"
+        await asyncio.sleep(0.02)
+    result = await asyncio.wait_for(task, 10)
+    assert result["status"] == "cancelled"
