@@ -84,6 +84,28 @@ local ok, err = pcall(function()
   end
   check(uri:match('spray_bottle%.urdf$') ~= nil and range.start.line == urdf_line,
     'definition of trigger_joint is its line in the URDF (' .. uri:sub(-24) .. ':' .. tostring(range.start.line) .. ')')
+
+  -- Plan grasp: the command runs the planner; its report opens via window/showDocument.
+  vim.cmd('edit ' .. vim.fn.fnameescape(ws .. '/spray_bottle/prototype.gddl'))
+  local args = { uri = vim.uri_from_bufnr(proto), name = 'sdh_spray_with_spray_bottle', samples = 6, seed = 0 }
+  local responses = vim.lsp.buf_request_sync(proto, 'workspace/executeCommand',
+    { command = 'gddl.planGrasp', arguments = { args } }, 120000) or {}
+  local status = ''
+  for _, r in pairs(responses) do
+    if r.result then
+      status = r.result.status or ''
+    end
+  end
+  check(status == 'done', 'gddl.planGrasp runs the planner (' .. status .. ')')
+  local report = vim.wait(10000, function()
+    for _, b in ipairs(vim.api.nvim_list_bufs()) do
+      if vim.api.nvim_buf_get_name(b):match('%.gddl/results/.*%.md$') then
+        return true
+      end
+    end
+    return false
+  end, 50)
+  check(report, 'the plan report opens in a buffer (window/showDocument)')
 end)
 if not ok then
   check(false, 'no error in the test: ' .. tostring(err))

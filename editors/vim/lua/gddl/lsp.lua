@@ -37,13 +37,35 @@ end
 
 local clients_by_root = {} -- Neovim 0.7: root folder -> client id
 
+-- The server opens a plan's Markdown report with window/showDocument; Neovim before 0.8
+-- has no handler for it, so give one (and tell the server it is supported).
+local function show_document(_, result)
+  if result and result.uri then
+    vim.cmd('split ' .. vim.fn.fnameescape(vim.uri_to_fname(result.uri)))
+    return { success = true }
+  end
+  return { success = false }
+end
+
+local function with_show_document(config)
+  if vim.lsp.handlers['window/showDocument'] then
+    return config
+  end
+  config.handlers = vim.tbl_extend('keep', config.handlers or {}, { ['window/showDocument'] = show_document })
+  local caps = config.capabilities or vim.lsp.protocol.make_client_capabilities()
+  caps.window = caps.window or {}
+  caps.window.showDocument = { support = true }
+  config.capabilities = caps
+  return config
+end
+
 local function attach(bufnr, config)
   local path = vim.api.nvim_buf_get_name(bufnr)
   if path == '' then
     path = vim.fn.getcwd() .. '/untitled.gddl'
   end
   local root = M.find_root(path, config.root_markers or {})
-  local client_config = {
+  local client_config = with_show_document({
     name = 'gddl',
     cmd = config.cmd,
     root_dir = root,
@@ -51,7 +73,8 @@ local function attach(bufnr, config)
     settings = config.settings,
     on_attach = config.on_attach,
     capabilities = config.capabilities,
-  }
+    handlers = config.handlers,
+  })
   if vim.lsp.start then -- 0.8+
     return vim.lsp.start(client_config, { bufnr = bufnr })
   end
