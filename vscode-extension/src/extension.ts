@@ -2,7 +2,8 @@
  * The GDDL extension: a thin client that starts `gddl-lsp --stdio` and shows what it
  * sends. No language logic lives here (see DESIGN.md); the decisions that can be
  * tested without VS Code are in serverCommand.ts, settings.ts, serverStatus.ts and
- * restartPolicy.ts.
+ * restartPolicy.ts, and those of the plan results panel in results/ (resultModel.ts,
+ * scene.ts, controller.ts, planCommand.ts).
  */
 
 import { existsSync } from 'node:fs';
@@ -22,6 +23,9 @@ import {
 } from 'vscode-languageclient/node';
 
 import { activePythonInterpreter } from './pythonExtension';
+import { planUi, registerResultsPanelSerializer, showPlanResult } from './results/commands';
+import { ResultsPanel } from './results/panel';
+import { planGraspMiddleware } from './results/planCommand';
 import { RestartPolicy } from './restartPolicy';
 import {
   formatCommandLine,
@@ -63,6 +67,9 @@ export async function activate(context: vscode.ExtensionContext): Promise<void> 
     ctl,
     vscode.commands.registerCommand('gddl.restartServer', () => ctl.restart('restart requested')),
     vscode.commands.registerCommand('gddl.showOutput', () => output.show(true)),
+    vscode.commands.registerCommand('gddl.showPlanResult', (arg?: unknown) => showPlanResult(context.extensionUri, arg)),
+    registerResultsPanelSerializer(context.extensionUri),
+    { dispose: () => ResultsPanel.instance?.dispose() },
     vscode.workspace.onDidChangeConfiguration((e) => {
       if (affectsServerProcess((s) => e.affectsConfiguration(s))) void ctl.restart('gddl.server settings changed');
     }),
@@ -191,6 +198,8 @@ class ServerController implements vscode.Disposable {
         return false;
       },
       middleware: {
+        // `gddl.planGrasp` (code lens / code action): open the results panel on its answer.
+        executeCommand: planGraspMiddleware(planUi(this.context.extensionUri, () => this.output.show(true))),
         workspace: {
           configuration: async (params, token, next) => {
             const result = await next(params, token);

@@ -191,13 +191,26 @@ export function settingsFromObject(obj: unknown): GddlSettings {
   return readSettings((key) => lookup(obj, key)).settings;
 }
 
+/** What the server receives as `initializationOptions`. */
+export type InitializationOptions = GddlSettings & {
+  plan: GddlSettings['plan'] & {
+    /**
+     * Whether the server opens its Markdown report of a plan (`window/showDocument`).
+     * Always false from VS Code: the extension shows the result in its own panel.
+     */
+    showReport: boolean;
+  };
+};
+
 /**
- * The `initializationOptions` sent to the server: the normalized `gddl` section,
- * e.g. `{server: {...}, trace: {server: "off"}, plan: {samples: 200, seed: 0},
- * diagnostics: {debounceMs: 300}}`.
+ * The `initializationOptions` sent to the server: the normalized `gddl` section plus
+ * what only this client decides, e.g. `{server: {...}, trace: {server: "off"},
+ * plan: {samples: 200, seed: 0, showReport: false}, diagnostics: {debounceMs: 300}}`.
  */
-export function initializationOptions(settings: GddlSettings): GddlSettings {
-  return JSON.parse(JSON.stringify(settings)) as GddlSettings;
+export function initializationOptions(settings: GddlSettings): InitializationOptions {
+  const options = JSON.parse(JSON.stringify(settings)) as InitializationOptions;
+  options.plan.showReport = false;
+  return options;
 }
 
 /**

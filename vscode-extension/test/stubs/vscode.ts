@@ -30,6 +30,13 @@ export const recorder = {
   settings: {} as Record<string, unknown>,
   errors: [] as Array<{ message: string; items: string[] }>,
   infos: [] as string[],
+  warnings: [] as Array<{ message: string; items: string[] }>,
+  panels: [] as WebviewPanelStub[],
+  serializers: new Map<string, unknown>(),
+  openedDocuments: [] as unknown[],
+  quickPicks: [] as unknown[][],
+  /** Which quick pick item the "user" chooses (default: the first). */
+  choosePick: (items: unknown[]): unknown => items[0],
   commands: new Map<string, (...args: unknown[]) => unknown>(),
   executed: [] as unknown[][],
   output: [] as string[],
@@ -41,6 +48,12 @@ export const recorder = {
     this.settings = {};
     this.errors = [];
     this.infos = [];
+    this.warnings = [];
+    this.panels = [];
+    this.serializers.clear();
+    this.openedDocuments = [];
+    this.quickPicks = [];
+    this.choosePick = (items) => items[0];
     this.commands.clear();
     this.executed = [];
     this.output = [];
@@ -142,6 +155,58 @@ class StatusBarItemStub {
   dispose(): void {}
 }
 
+export enum ViewColumn {
+  Active = -1,
+  Beside = -2,
+  One = 1,
+  Two = 2,
+}
+
+/** A webview panel that records what the extension posts and lets a test answer. */
+export class WebviewWebStub {
+  html = '';
+  options: unknown;
+  readonly cspSource = 'vscode-webview://stub';
+  readonly posted: unknown[] = [];
+  private readonly receive = new EventEmitter<unknown>();
+  readonly onDidReceiveMessage = this.receive.event;
+  async postMessage(message: unknown): Promise<boolean> {
+    this.posted.push(JSON.parse(JSON.stringify(message)));
+    return true;
+  }
+  asWebviewUri(uri: Uri): Uri {
+    return Uri.parse(`vscode-webview://stub${uri.fsPath}`);
+  }
+  /** What the webview script would send. */
+  send(message: unknown): void {
+    this.receive.fire(message);
+  }
+}
+
+export class WebviewPanelStub {
+  readonly webview = new WebviewWebStub();
+  disposed = false;
+  reveals = 0;
+  viewColumn: ViewColumn | undefined = ViewColumn.Two;
+  private readonly disposeEmitter = new EventEmitter<void>();
+  readonly onDidDispose = this.disposeEmitter.event;
+  readonly onDidChangeViewState = new EventEmitter<unknown>().event;
+  constructor(
+    readonly viewType: string,
+    public title: string,
+    readonly showOptions: unknown,
+    readonly options: unknown,
+  ) {}
+  reveal(): void {
+    this.reveals++;
+  }
+  dispose(): void {
+    if (this.disposed) return;
+    this.disposed = true;
+    this.disposeEmitter.fire();
+  }
+}
+
 function lookup(obj: unknown, key: string | undefined): unknown {
   if (!key) return obj;
   let cur: any = obj;
@@ -219,8 +284,28 @@ export const window: any = new Proxy(
       recorder.infos.push(message);
       return undefined;
     },
-    async showWarningMessage(message: string) {
-      recorder.infos.push(message);
+    async showWarningMessage(message: string, ...items: string[]) {
+      recorder.warnings.push({ message, items });
+      return undefined;
+    },
+    createWebviewPanel(viewType: string, title: string, showOptions: unknown, options: unknown) {
+      const panel = new WebviewPanelStub(viewType, title, showOptions, options);
+      recorder.panels.push(panel);
+      return panel;
+    },
+    registerWebviewPanelSerializer(viewType: string, serializer: unknown) {
+      recorder.serializers.set(viewType, serializer);
+      return new Disposable(() => recorder.serializers.delete(viewType));
+    },
+    async showQuickPick(items: unknown[]) {
+      recorder.quickPicks.push(items);
+      return recorder.choosePick(items);
+    },
+    async showOpenDialog() {
+      return undefined;
+    },
+    async showTextDocument(doc: unknown) {
+      recorder.openedDocuments.push(doc);
       return undefined;
     },
     activeTextEditor: undefined,

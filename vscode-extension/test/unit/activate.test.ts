@@ -5,16 +5,17 @@
  * status bar states, what the server receives, restart, and stop.
  */
 import assert from 'node:assert/strict';
-import { mkdtempSync, readFileSync, rmSync, existsSync } from 'node:fs';
+import { copyFileSync, existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, utimesSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join, resolve } from 'node:path';
 import { after, afterEach, before, describe, it } from 'node:test';
 
 import * as extension from '../../src/extension';
-import { recorder, Uri, workspace } from '../stubs/vscode';
+import { recorder, Uri, WebviewPanelStub, workspace } from '../stubs/vscode';
 
 const root = resolve(__dirname, '..', '..');
 const fakeServer = join(root, 'test', 'fixtures', 'fake-lsp-server.js');
+const planFixture = join(root, 'test', 'fixtures', 'results', 'spray-plan.json');
 
 let tmp: string;
 let subscriptions: Array<{ dispose(): unknown }> = [];
@@ -119,7 +120,7 @@ describe('activation', () => {
     assert.deepEqual(init.received.params.initializationOptions, {
       server: { command: [process.execPath, fakeServer, '--stdio'], pythonPath: null },
       trace: { server: 'off' },
-      plan: { samples: 1, seed: 7 },
+      plan: { samples: 1, seed: 7, showReport: false },
       diagnostics: { debounceMs: 300 },
     });
     assert.deepEqual(records(log)[0].argv, [fakeServer, '--stdio'].slice(1));
@@ -169,5 +170,97 @@ describe('activation', () => {
     const mine = recorder.errors.find((e) => e.message.includes('no-such-gddl-lsp'))!;
     assert.match(mine.message, /gddl\.server\.command/);
     assert.deepEqual(mine.items, ['Show Output', 'Open Settings', 'Restart Server']);
+  });
+
+  it('opens the results panel when gddl.planGrasp is done, and warns when it is refused', async () => {
+    const log = join(tmp, 'plan.jsonl');
+    process.env.FAKE_LSP_RECORD = log;
+    const done = { status: 'done', message: '1 feasible grasp, best epsilon 0.0812', result: planFixture };
+    process.env.FAKE_LSP_PLAN = JSON.stringify(done);
+    recorder.settings = { 'gddl.server.command': [process.execPath, fakeServer, '--stdio'] };
+    await extension.activate(context());
+    assert.ok(recorder.serializers.has('gddl.planResults'), 'the panel survives a window reload');
+
+    // vscode-languageclient registers the server's command; the code lens runs it.
+    const planGrasp = await waitFor('the gddl.planGrasp command', () => recorder.commands.get('gddl.planGrasp'));
+    const args = { uri: Uri.file(join(tmp, 'spray.gddl')).toString(), name: 'sdh_spray_with_spray_bottle', samples: 64, seed: 7 };
+    assert.deepEqual(await planGrasp(args), done);
+    const request = records(log).find((r) => r.received?.method === 'workspace/executeCommand');
+    assert.deepEqual(request.received.params, { command: 'gddl.planGrasp', arguments: [args] });
+
+    assert.equal(recorder.panels.length, 1);
+    const panel: WebviewPanelStub = recorder.panels[0];
+    assert.equal(panel.viewType, 'gddl.planResults');
+    assert.equal(panel.title, 'Plan: sdh_spray_with_spray_bottle');
+    assert.match(panel.webview.html, /http-equiv="Content-Security-Policy"/);
+    assert.match(panel.webview.html, /src="[^"]*\/dist\/webview\.js"/);
+    const options = panel.webview.options as { enableScripts: boolean; localResourceRoots: Uri[] };
+    assert.equal(options.enableScripts, true);
+    assert.deepEqual(options.localResourceRoots.map((u) => u.fsPath), [join(root, 'dist')]);
+    const posted = () => panel.webview.posted.splice(0) as any[];
+    const first = posted();
+    assert.deepEqual(first.map((m) => m.type), ['plan', 'selection']);
+    assert.equal(first[0].message, done.message);
+    assert.equal(first[0].rows.length, 2);
+
+    panel.webview.send({ type: 'select', index: 1 });
+    const [selection] = posted();
+    assert.equal(selection.type, 'selection');
+    assert.equal(selection.index, 1);
+    assert.ok(selection.scene.meshes.some((m: any) => m.id.startsWith('hand:1:')));
+    panel.webview.send({ type: 'openJson' });
+    assert.equal((recorder.openedDocuments[0] as Uri).fsPath, planFixture);
+
+    // The next plan reuses the panel.
+    await planGrasp(args);
+    assert.equal(recorder.panels.length, 1);
+    assert.equal(panel.reveals, 1);
+
+    // A refusal: a warning with the message, no panel.
+    process.env.FAKE_LSP_PLAN = JSON.stringify({ status: 'refused', message: 'sdh_spray_with_spray_bottle has 1 error', result: null });
+    await recorder.commands.get('gddl.restartServer')!();
+    const refused = await waitFor('the command of the new server', () => recorder.commands.get('gddl.planGrasp'));
+    await refused(args);
+    assert.deepEqual(recorder.warnings, [{ message: 'sdh_spray_with_spray_bottle has 1 error', items: ['Show Problems'] }]);
+    assert.equal(recorder.panels.length, 1);
+
+    process.env.FAKE_LSP_PLAN = JSON.stringify({ status: 'cancelled', message: 'Planning cancelled.', result: null });
+    await recorder.commands.get('gddl.restartServer')!();
+    await (await waitFor('the command', () => recorder.commands.get('gddl.planGrasp')))(args);
+    assert.deepEqual(recorder.infos, ['Planning cancelled.']);
+    assert.deepEqual(recorder.errors, []);
+  });
+
+  it('GDDL: Show Plan Result opens a file from .gddl/results/ or the one given', async () => {
+    process.env.PATH = join(tmp, 'empty-bin');
+    const ws = join(tmp, 'results-ws');
+    mkdirSync(join(ws, '.gddl', 'results'), { recursive: true });
+    copyFileSync(planFixture, join(ws, '.gddl', 'results', 'spray.json'));
+    writeFileSync(join(ws, '.gddl', 'results', 'broken.json'), '{"schema": "gddl-plan/0"}');
+    utimesSync(join(ws, '.gddl', 'results', 'broken.json'), 1000, 1000);
+    workspace.workspaceFolders = [{ uri: Uri.file(ws), name: 'ws', index: 0 }];
+    await extension.activate(context());
+    recorder.errors = [];
+    const show = recorder.commands.get('gddl.showPlanResult')!;
+
+    await show();
+    assert.deepEqual(
+      (recorder.quickPicks[0] as any[]).map((i) => i.label),
+      ['spray.json', 'broken.json', '$(folder-opened) Browse…'],
+      'newest first, then Browse…',
+    );
+    assert.equal(recorder.panels.length, 1);
+    assert.equal(recorder.panels[0].title, 'Plan: sdh_spray_with_spray_bottle');
+
+    recorder.choosePick = (items) => items[1];
+    await show();
+    assert.equal(recorder.errors.length, 1);
+    assert.match(recorder.errors[0].message, /broken\.json: not a gddl-plan\/1 result/);
+    assert.equal(recorder.panels.length, 1, 'a broken file does not replace the panel');
+
+    recorder.panels[0].dispose();
+    await show(Uri.file(planFixture));
+    assert.equal(recorder.panels.length, 2, 'a closed panel is created anew');
+    assert.equal(recorder.quickPicks.length, 2, 'no pick when the file is given');
   });
 });

@@ -55,8 +55,22 @@ describe('package.json', () => {
   it('registers every contributed command in extension.ts', () => {
     const source = readFileSync(join(root, 'src/extension.ts'), 'utf8');
     const ids = pkg.contributes.commands.map((c: any) => c.command);
-    assert.deepEqual(ids.sort(), ['gddl.restartServer', 'gddl.showOutput']);
+    assert.deepEqual(ids.sort(), ['gddl.restartServer', 'gddl.showOutput', 'gddl.showPlanResult']);
     for (const id of ids) assert.ok(source.includes(`registerCommand('${id}'`), `${id} is registered`);
+  });
+
+  it('ships the results panel\'s webview bundle where the panel loads it from', () => {
+    const build = readFileSync(join(root, 'esbuild.mjs'), 'utf8');
+    assert.match(build, /entryPoints: \['src\/webview\/main\.ts'\]/);
+    assert.match(build, /outfile: 'dist\/webview\.js'/);
+    const panel = readFileSync(join(root, 'src/results/panel.ts'), 'utf8');
+    assert.ok(panel.includes("joinPath(extensionUri, 'dist', 'webview.js')"), 'the panel loads dist/webview.js');
+    assert.ok(panel.includes("localResourceRoots: [vscode.Uri.joinPath(extensionUri, 'dist')]"));
+    const ignored = readFileSync(join(root, '.vscodeignore'), 'utf8').split('\n').map((l) => l.trim());
+    for (const pattern of ignored.filter((l) => l && !l.startsWith('#'))) {
+      assert.ok(!/^(\*\*\/)?dist\b|\*\.js$/.test(pattern), `.vscodeignore must not drop the bundles: ${pattern}`);
+    }
+    assert.ok(pkg.activationEvents.includes('onWebviewPanel:gddl.planResults'), 'restores the panel after a reload');
   });
 
   it('is complete enough to publish', () => {

@@ -1,0 +1,135 @@
+/**
+ * The results panel's state and message handling, without VS Code: which result is
+ * shown, which grasp is selected, and what to post to the webview. panel.ts connects
+ * it to a real webview panel; tests connect it to a fake host.
+ *
+ * Pure: no `vscode` import.
+ */
+
+import { criteriaRows, formatNumber, graspRows, PlanResult, planSummary } from './resultModel';
+import { buildScene } from './scene';
+import type { ContactRowView, CriterionRowView, GraspRowView, PlanMessage, SelectionMessage, ToWebview } from './protocol';
+import { isFromWebview } from './protocol';
+
+export interface ControllerHost {
+  /** Posts to the webview; dropped while it is not loaded (it asks again with `ready`). */
+  post(message: ToWebview): unknown;
+  setTitle(title: string): void;
+  /** Opens the result file as text. */
+  openJson(path: string): unknown;
+}
+
+export function planMessage(plan: PlanResult, path: string, message: string | null): PlanMessage {
+  const s = planSummary(plan);
+  const summary = [
+    `${s.hand} grasping ${s.object}`,
+    `${s.samples} samples, seed ${s.seed}, ${s.candidates} candidates simulated` +
+      (s.seconds !== null ? ` in ${formatNumber(s.seconds)} s` : ''),
+    `${s.passed} of ${s.grasps} grasp${s.grasps === 1 ? '' : 's'} pass every criterion`,
+  ];
+  if (s.mostFailed.length) {
+    summary.push(`Most failed: ${s.mostFailed.slice(0, 3).map((f) => `${f.criterion} (${f.count})`).join(', ')}`);
+  }
+  const rows: GraspRowView[] = graspRows(plan).map((r) => ({
+    index: r.index,
+    rank: r.rank,
+    passed: r.passed,
+    score: formatNumber(r.score),
+    epsilon: formatNumber(r.epsilon),
+    taskScale: formatNumber(r.taskScale),
+    failing: r.failing,
+    choice: r.choice,
+    contacts: r.contacts,
+  }));
+  return { type: 'plan', path, title: s.specification, summary, message, rows, hasScene: plan.scene !== undefined };
+}
+
+const vec = (v: readonly number[]) => `(${v.map((x) => formatNumber(x)).join(', ')})`;
+
+export function selectionMessage(plan: PlanResult, index: number, reframe: boolean): SelectionMessage {
+  const g = plan.grasps[index];
+  const criteria: CriterionRowView[] = criteriaRows(plan, index).map((c) => ({
+    task: c.task,
+    criterion: c.criterion,
+    value: formatNumber(c.value),
+    threshold: formatNumber(c.threshold),
+    verdict: c.verdict,
+    reason: c.reason ?? '',
+  }));
+  const contacts: ContactRowView[] = (g?.contacts ?? []).map((c, i) => ({
+    index: i + 1,
+    handLink: c.hand_link,
+    objectLink: c.object_link,
+    regions: c.regions.join(', '),
+    point: vec(c.point),
+  }));
+  const m = g?.wrist_pose.matrix;
+  const detail = g && m ? `Grasp ${g.rank}: ${g.choice} — wrist at ${vec([m[0][3], m[1][3], m[2][3]])} m` : 'No grasp selected';
+  return { type: 'selection', index: g ? index : -1, detail, criteria, contacts, scene: buildScene(plan, index), reframe };
+}
+
+export class ResultsController {
+  private plan: PlanResult | undefined;
+  private path: string | undefined;
+  private message: string | null = null;
+  private error: string | undefined;
+  private selectedIndex = 0;
+
+  constructor(private readonly host: ControllerHost) {}
+
+  get selected(): number {
+    return this.selectedIndex;
+  }
+
+  get currentPath(): string | undefined {
+    return this.path;
+  }
+
+  /** Shows a result (the webview gets it now, and again whenever it says `ready`). */
+  show(plan: PlanResult, path: string, message: string | null = null, selected = 0): void {
+    this.plan = plan;
+    this.path = path;
+    this.message = message;
+    this.error = undefined;
+    this.selectedIndex = selected >= 0 && selected < plan.grasps.length ? selected : 0;
+    this.host.setTitle(`Plan: ${plan.specification}`);
+    this.postAll();
+  }
+
+  showError(message: string, path?: string): void {
+    this.plan = undefined;
+    this.path = path;
+    this.error = message;
+    this.host.setTitle('Plan result');
+    this.host.post({ type: 'error', message });
+  }
+
+  /** Handles a message from the webview; anything unexpected is ignored. */
+  handle(msg: unknown): void {
+    if (!isFromWebview(msg)) return;
+    switch (msg.type) {
+      case 'ready':
+        if (this.error !== undefined) this.host.post({ type: 'error', message: this.error });
+        else this.postAll();
+        break;
+      case 'select':
+        this.select(msg.index);
+        break;
+      case 'openJson':
+        if (this.path) this.host.openJson(this.path);
+        break;
+    }
+  }
+
+  select(index: number): void {
+    if (!this.plan || index < 0 || index >= this.plan.grasps.length) return;
+    this.selectedIndex = index;
+    this.host.post(selectionMessage(this.plan, index, false));
+  }
+
+  private postAll(): void {
+    if (!this.plan || this.path === undefined) return;
+    this.host.post(planMessage(this.plan, this.path, this.message));
+    this.host.post(selectionMessage(this.plan, this.selectedIndex, true));
+  }
+}

@@ -1,0 +1,113 @@
+/**
+ * The results panel's HTML: one bundled script (dist/webview.js) and inline styles,
+ * both allowed by a nonce under a Content-Security-Policy that permits nothing else
+ * (no network, no other scripts, no eval).
+ *
+ * Pure: no `vscode` import.
+ */
+
+import { randomBytes } from 'node:crypto';
+
+export function makeNonce(): string {
+  return randomBytes(18).toString('base64').replace(/[+/=]/g, '');
+}
+
+export interface HtmlOptions {
+  /** `webview.cspSource`. */
+  cspSource: string;
+  /** `webview.asWebviewUri(dist/webview.js)`, as a string. */
+  scriptUri: string;
+  nonce: string;
+}
+
+export function contentSecurityPolicy(cspSource: string, nonce: string): string {
+  return [
+    "default-src 'none'",
+    `img-src ${cspSource} data:`,
+    `style-src ${cspSource} 'nonce-${nonce}'`,
+    `script-src 'nonce-${nonce}'`,
+    `font-src ${cspSource}`,
+  ].join('; ');
+}
+
+const escapeAttr = (s: string) => s.replace(/&/g, '&amp;').replace(/"/g, '&quot;').replace(/</g, '&lt;');
+
+export function webviewHtml(o: HtmlOptions): string {
+  const nonce = escapeAttr(o.nonce);
+  return `<!DOCTYPE html>
+<html lang="en">
+<head>
+<meta charset="UTF-8">
+<meta http-equiv="Content-Security-Policy" content="${escapeAttr(contentSecurityPolicy(o.cspSource, o.nonce))}">
+<meta name="viewport" content="width=device-width, initial-scale=1.0">
+<title>GDDL plan result</title>
+<style nonce="${nonce}">${STYLE}</style>
+</head>
+<body>
+<header id="header"><h1 id="title">Plan result</h1><div id="summary"></div>
+<button id="open-json" type="button" title="Open the result file as JSON">Open JSON</button></header>
+<div id="error" hidden></div>
+<main id="main">
+  <section id="view-section">
+    <div id="view" tabindex="0" aria-label="3D view: drag to orbit, right-drag to pan, wheel to zoom"></div>
+    <div id="view-bar"><span id="detail"></span><span id="legend"></span>
+    <button id="reset-view" type="button" title="Frame the whole scene">Reset view</button></div>
+  </section>
+  <section id="tables">
+    <h2>Grasps</h2>
+    <table id="grasps" aria-label="Grasps"><thead><tr>
+      <th>Rank</th><th>Passed</th><th>Score</th><th title="Ferrari–Canny epsilon">ε</th><th>Task scale</th><th>Failing criteria</th>
+    </tr></thead><tbody></tbody></table>
+    <h2 id="criteria-title">Criteria</h2>
+    <table id="criteria" aria-label="Criteria of the selected grasp"><thead><tr>
+      <th>Task</th><th>Criterion</th><th>Value</th><th>Threshold</th><th>Verdict</th><th>Reason</th>
+    </tr></thead><tbody></tbody></table>
+    <h2>Contacts</h2>
+    <table id="contacts" aria-label="Contacts of the selected grasp"><thead><tr>
+      <th>#</th><th>Hand link</th><th>Object link</th><th>Regions</th><th>Point (m)</th>
+    </tr></thead><tbody></tbody></table>
+  </section>
+</main>
+<script nonce="${nonce}" src="${escapeAttr(o.scriptUri)}"></script>
+</body>
+</html>`;
+}
+
+const STYLE = `
+[hidden] { display: none !important; }
+body { margin: 0; padding: 0 12px 12px; color: var(--vscode-foreground); background: var(--vscode-editor-background);
+  font-family: var(--vscode-font-family); font-size: var(--vscode-font-size); }
+header { display: flex; flex-wrap: wrap; align-items: baseline; gap: 4px 16px; padding: 8px 0; }
+h1 { font-size: 1.3em; margin: 0; }
+h2 { font-size: 1.05em; margin: 14px 0 4px; }
+#summary { flex: 1; color: var(--vscode-descriptionForeground); }
+#summary div { display: inline; } #summary div + div::before { content: " · "; }
+#summary .message { display: block; color: var(--vscode-foreground); }
+#summary .message::before { content: none !important; }
+#error { padding: 8px; border: 1px solid var(--vscode-inputValidation-errorBorder);
+  background: var(--vscode-inputValidation-errorBackground); white-space: pre-wrap; }
+main { display: flex; flex-wrap: wrap; gap: 12px; }
+#view-section { flex: 1 1 420px; min-width: 300px; }
+#view { position: relative; height: 55vh; min-height: 260px; border: 1px solid var(--vscode-panel-border); outline: none; }
+#view:focus { border-color: var(--vscode-focusBorder); }
+#view canvas { display: block; width: 100%; height: 100%; }
+#view .notice { padding: 12px; color: var(--vscode-descriptionForeground); }
+#view-bar { display: flex; gap: 12px; align-items: center; padding: 4px 0; color: var(--vscode-descriptionForeground); }
+#detail { flex: 1; }
+#legend span { margin-left: 8px; white-space: nowrap; }
+#legend i { display: inline-block; width: 10px; height: 10px; margin-right: 3px; border: 1px solid var(--vscode-panel-border); }
+#tables { flex: 1 1 420px; min-width: 300px; overflow-x: auto; }
+table { border-collapse: collapse; width: 100%; }
+th, td { text-align: left; padding: 3px 6px; border-bottom: 1px solid var(--vscode-panel-border); vertical-align: top; }
+td.num { text-align: right; font-variant-numeric: tabular-nums; }
+#grasps tbody tr { cursor: pointer; }
+#grasps tbody tr:hover { background: var(--vscode-list-hoverBackground); }
+#grasps tbody tr.selected { background: var(--vscode-list-activeSelectionBackground); color: var(--vscode-list-activeSelectionForeground); }
+#grasps tbody tr:focus { outline: 1px solid var(--vscode-focusBorder); }
+.pass { color: var(--vscode-testing-iconPassed, #73c991); }
+.fail { color: var(--vscode-testing-iconFailed, #f14c4c); }
+tr.selected .pass, tr.selected .fail { color: inherit; }
+button { color: var(--vscode-button-secondaryForeground); background: var(--vscode-button-secondaryBackground);
+  border: none; padding: 3px 10px; cursor: pointer; }
+button:hover { background: var(--vscode-button-secondaryHoverBackground); }
+`;

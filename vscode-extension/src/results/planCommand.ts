@@ -1,0 +1,103 @@
+/**
+ * The client side of `gddl.planGrasp`. The server offers the command (code lens and
+ * code action "Plan grasp" on every GraspSpecification) and vscode-languageclient
+ * registers a client command of that name that sends `workspace/executeCommand`. This
+ * middleware looks at the answer,
+ *   {status: "done" | "cancelled" | "refused" | "failed", message, result: path | null},
+ * and opens the results panel on "done", or tells the user why there is none.
+ *
+ * Pure: no `vscode` import; the user interface is injected (PlanUi).
+ */
+
+import type { ExecuteCommandSignature } from 'vscode-languageclient';
+
+export const PLAN_GRASP_COMMAND = 'gddl.planGrasp';
+
+export type PlanStatus = 'done' | 'cancelled' | 'refused' | 'failed';
+
+export interface PlanCommandResult {
+  status: PlanStatus;
+  message: string;
+  /** Absolute path of the result JSON, or null. */
+  result: string | null;
+}
+
+export interface PlanUi {
+  /** Opens (or reuses) the results panel on the file; rejects when it cannot be read. */
+  openResult(path: string, message: string | null): Promise<unknown>;
+  showInformation(message: string): unknown;
+  /** A plan that was refused (errors in the specification) or failed. */
+  showWarning(message: string, status: 'refused' | 'failed'): unknown;
+  showError(message: string): unknown;
+}
+
+const STATUSES: readonly PlanStatus[] = ['done', 'cancelled', 'refused', 'failed'];
+
+export function parsePlanCommandResult(value: unknown): PlanCommandResult | undefined {
+  if (value === null || typeof value !== 'object') return undefined;
+  const v = value as Record<string, unknown>;
+  if (!(STATUSES as readonly unknown[]).includes(v.status)) return undefined;
+  if (v.message !== undefined && v.message !== null && typeof v.message !== 'string') return undefined;
+  if (v.result !== undefined && v.result !== null && typeof v.result !== 'string') return undefined;
+  return {
+    status: v.status as PlanStatus,
+    message: typeof v.message === 'string' ? v.message : '',
+    result: typeof v.result === 'string' && v.result !== '' ? v.result : null,
+  };
+}
+
+const errorText = (err: unknown) => (err instanceof Error ? err.message : String(err));
+
+/** Shows what became of a plan. Never rejects: every problem ends up in front of the user. */
+export async function reportPlanOutcome(value: unknown, ui: PlanUi): Promise<void> {
+  const answer = parsePlanCommandResult(value);
+  if (!answer) {
+    const shown = JSON.stringify(value) ?? String(value);
+    ui.showError(`The language server gave an unexpected answer to ${PLAN_GRASP_COMMAND}: ${shown.slice(0, 200)}`);
+    return;
+  }
+  switch (answer.status) {
+    case 'done':
+      if (answer.result === null) {
+        ui.showInformation(answer.message || 'Planning finished without a result file.');
+        return;
+      }
+      try {
+        await ui.openResult(answer.result, answer.message || null);
+      } catch (err) {
+        ui.showError(`Cannot show the plan result: ${errorText(err)}`);
+      }
+      return;
+    case 'cancelled':
+      ui.showInformation(answer.message || 'Planning was cancelled.');
+      return;
+    case 'refused':
+    case 'failed':
+      ui.showWarning(answer.message || (answer.status === 'refused' ? 'Planning was refused.' : 'Planning failed.'), answer.status);
+      return;
+  }
+}
+
+function isCancellation(err: unknown): boolean {
+  return err instanceof Error && (err.name === 'Canceled' || err.message === 'Canceled');
+}
+
+/**
+ * `middleware.executeCommand` for the language client: other commands pass through;
+ * `gddl.planGrasp` is sent as usual and its answer reported (and returned).
+ */
+export function planGraspMiddleware(ui: PlanUi) {
+  return async (command: string, args: unknown[], next: ExecuteCommandSignature): Promise<unknown> => {
+    if (command !== PLAN_GRASP_COMMAND) return next(command, args);
+    let value: unknown;
+    try {
+      value = await next(command, args);
+    } catch (err) {
+      if (isCancellation(err)) ui.showInformation('Planning was cancelled.');
+      else ui.showError(`Planning failed: ${errorText(err)}`);
+      return undefined;
+    }
+    await reportPlanOutcome(value, ui);
+    return value;
+  };
+}
