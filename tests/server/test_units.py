@@ -43,3 +43,18 @@ def test_settings_from_client_options():
     assert from_options({"plan": {"samples": "many"}, "diagnostics": "fast"}) == Settings()
     assert from_options(None, s) == s
     assert from_options({"diagnostics": {"debounceMs": -5}}).debounce_ms == 0
+
+
+def test_vscode_extension_declares_the_servers_custom_token_types():
+    import json
+
+    from gddl_lang.ide.tokens import TOKEN_TYPES
+    from tests.conftest import ROOT
+    standard = {"namespace", "class", "enum", "interface", "struct", "typeParameter", "type", "parameter",
+                "variable", "property", "enumMember", "decorator", "event", "function", "method", "macro",
+                "label", "comment", "string", "keyword", "number", "regexp", "operator"}
+    manifest = json.loads((ROOT / "vscode-extension" / "package.json").read_text())
+    declared = {t["id"] for t in manifest["contributes"]["semanticTokenTypes"]}
+    assert set(TOKEN_TYPES) - standard == declared
+    scoped = set(manifest["contributes"]["semanticTokenScopes"][0]["scopes"])
+    assert declared == scoped
