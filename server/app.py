@@ -160,7 +160,14 @@ class GddlServer(LanguageServer):
 
     # -- the workspace -----------------------------------------------------------------------
     def excluded(self, path: str) -> bool:
-        return any(fnmatch.fnmatch(path, pattern) for pattern in self.settings.exclude)
+        """Whether `path` matches an `exclude` glob, relative to its workspace folder
+        with a leading "/" (`/tests/cases/a.gddl`)."""
+        rel = path
+        for root in self.roots:
+            if _inside(path, root):
+                rel = "/" + Path(path).relative_to(root).as_posix()
+                break
+        return any(fnmatch.fnmatch(rel, pattern) for pattern in self.settings.exclude)
 
     def discover(self) -> list[str]:
         found = set()
@@ -170,7 +177,7 @@ class GddlServer(LanguageServer):
                 continue
             for p in base.rglob("*.gddl"):
                 rel = "/" + p.relative_to(base).as_posix()
-                if p.is_file() and not self.excluded(rel):
+                if p.is_file() and not any(fnmatch.fnmatch(rel, pat) for pat in self.settings.exclude):
                     found.add(str(p.resolve()))
         return sorted(found)
 

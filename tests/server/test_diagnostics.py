@@ -64,3 +64,23 @@ async def test_urdf_change_on_disk_is_watched(client, workspace_dir):
         lsp.FileEvent(uri=urdf.as_uri(), type=lsp.FileChangeType.Changed)]))
     await wait_for_diagnostics(client, task_uri, lambda ds: not ds)
 
+
+
+async def test_excluded_and_hidden_folders_are_not_analysed(workspace_dir):
+    # the server's own discovery: hidden folders and the `exclude` globs stay out
+    from server.app import GddlServer
+    from server.settings import from_options
+    (workspace_dir / ".hidden").mkdir(exist_ok=True)
+    (workspace_dir / ".hidden" / "x.gddl").write_text("x: Point\n")
+    (workspace_dir / "tests").mkdir(exist_ok=True)
+    (workspace_dir / "tests" / "broken.gddl").write_text("broken: Object {\n")
+    server = GddlServer()
+    server.roots = [str(workspace_dir)]
+    found = {p.rsplit("/", 2)[-2] for p in server.discover()}
+    assert ".hidden" not in found and "tests" in found and "spray_bottle" in found
+    server.settings = from_options({"exclude": ["/tests/**", "**/.*/**"]})
+    found = {p.rsplit("/", 2)[-2] for p in server.discover()}
+    assert "tests" not in found and "spray_bottle" in found
+    assert server.excluded(str(workspace_dir / "tests" / "broken.gddl"))
+    (workspace_dir / "tests" / "broken.gddl").unlink()
+    (workspace_dir / ".hidden" / "x.gddl").unlink()
