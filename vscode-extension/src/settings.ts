@@ -27,6 +27,13 @@ export interface GddlSettings {
     /** Delay after the last edit before re-analysis, in milliseconds (integer >= 0). */
     debounceMs: number;
   };
+  /**
+   * Glob patterns (fnmatch-style) matched against the path of each `.gddl` file
+   * relative to its workspace folder, with a leading `/` (e.g. `/tests/cases/a.gddl`);
+   * matching files are not part of the analysed workspace. The server reads them when
+   * it scans the workspace, so a change takes effect after a restart of the server.
+   */
+  exclude: string[];
 }
 
 export const SECTION = 'gddl';
@@ -36,6 +43,7 @@ export const DEFAULT_SETTINGS: GddlSettings = Object.freeze({
   trace: Object.freeze({ server: 'off' as TraceLevel }),
   plan: Object.freeze({ samples: 200, seed: 0 }),
   diagnostics: Object.freeze({ debounceMs: 300 }),
+  exclude: Object.freeze(['**/node_modules/**', '**/.*/**']),
 }) as GddlSettings;
 
 const LIMITS = {
@@ -150,6 +158,22 @@ function parseTrace(value: unknown, problems: string[]): TraceLevel {
   return 'off';
 }
 
+/** `gddl.exclude`: a list of glob strings; other entries are dropped, a non-list gives the default. */
+function parseExclude(value: unknown, problems: string[]): string[] {
+  const fallback = [...DEFAULT_SETTINGS.exclude];
+  if (value === undefined || value === null) return fallback;
+  if (!Array.isArray(value)) {
+    problems.push(`gddl.exclude must be an array of glob patterns (strings); using ${JSON.stringify(fallback)}.`);
+    return fallback;
+  }
+  const patterns = value.filter((p): p is string => typeof p === 'string');
+  const dropped = value.length - patterns.length;
+  if (dropped > 0) {
+    problems.push(`gddl.exclude must contain only strings; ignored ${dropped} other ${dropped === 1 ? 'entry' : 'entries'}.`);
+  }
+  return patterns;
+}
+
 /** Builds validated settings from a getter over the `gddl` section. */
 export function readSettings(get: SettingGetter): ReadResult {
   const problems: string[] = [];
@@ -172,6 +196,7 @@ export function readSettings(get: SettingGetter): ReadResult {
         problems,
       ),
     },
+    exclude: parseExclude(get('exclude'), problems),
   };
   return { settings, problems };
 }
@@ -205,7 +230,8 @@ export type InitializationOptions = GddlSettings & {
 /**
  * The `initializationOptions` sent to the server: the normalized `gddl` section plus
  * what only this client decides, e.g. `{server: {...}, trace: {server: "off"},
- * plan: {samples: 200, seed: 0, showReport: false}, diagnostics: {debounceMs: 300}}`.
+ * plan: {samples: 200, seed: 0, showReport: false}, diagnostics: {debounceMs: 300},
+ * exclude: [...]}`.
  */
 export function initializationOptions(settings: GddlSettings): InitializationOptions {
   const options = JSON.parse(JSON.stringify(settings)) as InitializationOptions;

@@ -110,6 +110,7 @@ describe('activation', () => {
       'gddl.server.command': [process.execPath, fakeServer, '--stdio'],
       'gddl.plan.samples': 0,
       'gddl.plan.seed': 7,
+      'gddl.exclude': ['/tests/**', 3],
     };
     await extension.activate(context());
     assert.equal(status().text, '$(check) GDDL');
@@ -122,8 +123,13 @@ describe('activation', () => {
       trace: { server: 'off' },
       plan: { samples: 1, seed: 7, showReport: false },
       diagnostics: { debounceMs: 300 },
+      exclude: ['/tests/**'],
     });
     assert.deepEqual(records(log)[0].argv, [fakeServer, '--stdio'].slice(1));
+    assert.ok(
+      recorder.output.some((l) => l.includes('Settings: gddl.exclude must contain only strings')),
+      'the dropped gddl.exclude entry is reported in the output channel',
+    );
 
     const answer = await waitFor('the configuration answer', () =>
       records(log).find((r) => r.received?.id === 'cfg-1' && 'result' in r.received),
@@ -134,6 +140,7 @@ describe('activation', () => {
         trace: { server: 'off' },
         plan: { samples: 1, seed: 7 },
         diagnostics: { debounceMs: 300 },
+        exclude: ['/tests/**'],
       },
       { samples: 1, seed: 7 },
     ]);

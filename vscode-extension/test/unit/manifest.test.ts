@@ -41,7 +41,9 @@ describe('package.json', () => {
 
   it('declares every setting with the defaults that settings.ts uses', () => {
     const props = pkg.contributes.configuration.properties;
-    const keys = ['server.command', 'server.pythonPath', 'trace.server', 'plan.samples', 'plan.seed', 'diagnostics.debounceMs'];
+    const keys = [
+      'server.command', 'server.pythonPath', 'trace.server', 'plan.samples', 'plan.seed', 'diagnostics.debounceMs', 'exclude',
+    ];
     assert.deepEqual(Object.keys(props).sort(), keys.map((k) => `gddl.${k}`).sort());
     for (const k of keys) {
       assert.deepEqual(props[`gddl.${k}`].default, lookup(DEFAULT_SETTINGS, k), `default of gddl.${k}`);
@@ -50,6 +52,18 @@ describe('package.json', () => {
     assert.equal(props['gddl.plan.samples'].default, 200);
     assert.equal(props['gddl.plan.seed'].default, 0);
     assert.equal(props['gddl.diagnostics.debounceMs'].default, 300);
+  });
+
+  it('declares gddl.exclude as a list of glob strings, documented as the server reads it', () => {
+    const exclude = pkg.contributes.configuration.properties['gddl.exclude'];
+    assert.equal(exclude.type, 'array');
+    assert.deepEqual(exclude.items, { type: 'string' });
+    assert.deepEqual(exclude.default, ['**/node_modules/**', '**/.*/**']);
+    const doc: string = exclude.markdownDescription;
+    assert.ok(doc, 'has a markdownDescription');
+    assert.match(doc, /relative to its workspace folder, with a leading `\/`/);
+    const restart = pkg.contributes.commands.find((c: any) => c.command === 'gddl.restartServer');
+    assert.ok(doc.includes(`${restart.category}: ${restart.title}`), 'names the restart command as the palette shows it');
   });
 
   it('registers every contributed command in extension.ts', () => {

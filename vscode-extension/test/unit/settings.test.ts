@@ -23,6 +23,7 @@ describe('readSettings', () => {
       trace: { server: 'off' },
       plan: { samples: 200, seed: 0 },
       diagnostics: { debounceMs: 300 },
+      exclude: ['**/node_modules/**', '**/.*/**'],
     });
     assert.deepEqual(problems, []);
   });
@@ -36,6 +37,7 @@ describe('readSettings', () => {
         'plan.samples': 50,
         'plan.seed': 42,
         'diagnostics.debounceMs': 0,
+        exclude: ['/tests/**'],
       }),
     );
     assert.deepEqual(settings, {
@@ -43,6 +45,7 @@ describe('readSettings', () => {
       trace: { server: 'verbose' },
       plan: { samples: 50, seed: 42 },
       diagnostics: { debounceMs: 0 },
+      exclude: ['/tests/**'],
     });
     assert.deepEqual(problems, []);
   });
@@ -56,6 +59,7 @@ describe('readSettings', () => {
         'plan.samples': 0,
         'plan.seed': 1.5,
         'diagnostics.debounceMs': 'soon',
+        exclude: '/tests/**',
       }),
     );
     assert.equal(settings.server.command, null);
@@ -64,7 +68,8 @@ describe('readSettings', () => {
     assert.equal(settings.plan.samples, 1, 'clamped to the minimum');
     assert.equal(settings.plan.seed, 0);
     assert.equal(settings.diagnostics.debounceMs, 300);
-    assert.equal(problems.length, 6);
+    assert.deepEqual(settings.exclude, ['**/node_modules/**', '**/.*/**']);
+    assert.equal(problems.length, 7);
     assert.ok(problems.some((p) => p.includes('gddl.plan.samples')));
   });
 
@@ -79,6 +84,64 @@ describe('readSettings', () => {
     const { settings } = readSettings(getterOf({ 'server.command': '   ', 'server.pythonPath': '' }));
     assert.equal(settings.server.command, null);
     assert.equal(settings.server.pythonPath, null);
+  });
+});
+
+describe('gddl.exclude', () => {
+  const DEFAULT_EXCLUDE = ['**/node_modules/**', '**/.*/**'];
+
+  it('defaults to node_modules and dot folders when unset or null', () => {
+    for (const value of [undefined, null]) {
+      const { settings, problems } = readSettings(getterOf({ exclude: value }));
+      assert.deepEqual(settings.exclude, DEFAULT_EXCLUDE);
+      assert.deepEqual(problems, []);
+    }
+    assert.deepEqual(DEFAULT_SETTINGS.exclude, DEFAULT_EXCLUDE);
+  });
+
+  it('passes a valid list through unchanged, in order, replacing the default', () => {
+    const list = ['**/node_modules/**', '**/.*/**', '/tests/**', '/benchmarks/**'];
+    const { settings, problems } = readSettings(getterOf({ exclude: list }));
+    assert.deepEqual(settings.exclude, list);
+    assert.notEqual(settings.exclude, list, 'a copy, not the configuration object');
+    assert.deepEqual(problems, []);
+    assert.deepEqual(readSettings(getterOf({ exclude: [] })).settings.exclude, [], 'an empty list excludes nothing');
+  });
+
+  it('drops entries that are not strings and says so', () => {
+    const { settings, problems } = readSettings(getterOf({ exclude: ['/tests/**', 3, null, { a: 1 }, '/b/**'] }));
+    assert.deepEqual(settings.exclude, ['/tests/**', '/b/**']);
+    assert.equal(problems.length, 1);
+    assert.match(problems[0], /^gddl\.exclude must contain only strings; ignored 3 other entries\.$/);
+    assert.match(readSettings(getterOf({ exclude: [true] })).problems[0], /ignored 1 other entry\./);
+  });
+
+  it('uses the default with a problem when the value is not a list', () => {
+    for (const value of ['/tests/**', 42, { '/tests/**': true }]) {
+      const { settings, problems } = readSettings(getterOf({ exclude: value }));
+      assert.deepEqual(settings.exclude, DEFAULT_EXCLUDE);
+      assert.equal(problems.length, 1);
+      assert.match(problems[0], /^gddl\.exclude must be an array of glob patterns \(strings\); using /);
+    }
+  });
+
+  it('never hands out the frozen default array', () => {
+    const { settings } = readSettings(() => undefined);
+    assert.notEqual(settings.exclude, DEFAULT_SETTINGS.exclude);
+    settings.exclude.push('/x/**');
+    assert.deepEqual(DEFAULT_SETTINGS.exclude, DEFAULT_EXCLUDE);
+  });
+
+  it('reaches the server in initializationOptions and the workspace/configuration answer', () => {
+    const { settings } = readSettings(getterOf({ exclude: ['/tests/**', 7] }));
+    assert.deepEqual(initializationOptions(settings).exclude, ['/tests/**']);
+    const shaped = shapeConfigurationResult(
+      [{ section: 'gddl' }, { section: 'gddl.exclude' }, { section: 'gddl.exclude' }],
+      [{ exclude: ['/benchmarks/**', false] }, ['/tests/**', 1], 'oops'],
+    );
+    assert.deepEqual((shaped[0] as { exclude: unknown }).exclude, ['/benchmarks/**']);
+    assert.deepEqual(shaped[1], ['/tests/**']);
+    assert.deepEqual(shaped[2], DEFAULT_EXCLUDE);
   });
 });
 
@@ -133,6 +196,7 @@ describe('what the server receives', () => {
       trace: { server: 'messages' },
       plan: { samples: 1, seed: 0 },
       diagnostics: { debounceMs: 300 },
+      exclude: ['**/node_modules/**', '**/.*/**'],
     });
     assert.deepEqual(shaped[1], { samples: 12, seed: 0 });
     assert.equal(shaped[2], 1);
