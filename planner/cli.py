@@ -1,0 +1,147 @@
+"""`gddl plan PATH... --spec NAME [--samples N] [--seed S] [--workers K] [--out result.json]
+[--render grasp.png]`: plan grasps for a GraspSpecification and print them ranked.
+
+Exit codes: 0 when some grasp passes every criterion, 1 when none does, 2 when the
+specification has errors (printed as diagnostics), cannot be planned, or the command
+line is wrong.
+"""
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from gddl_lang.analysis import analyze
+from gddl_lang.cli import format_text
+
+from planner.kinematics import link_poses
+from planner.plan import PlanError, plan
+from planner.problem import Problem, ProblemError, build_problem, find_specification
+from planner.result import GraspResult, PlanResult, write_json
+
+TABLE_ROWS = 10
+
+
+def register(subparsers) -> None:
+    """Add `gddl plan` to the `gddl` command line (called by gddl_lang.cli)."""
+    p = subparsers.add_parser(
+        "plan", help="plan grasps for a GraspSpecification and rank them",
+        description="Simulate grasps of a GraspSpecification (approach, close, contacts) and "
+                    "evaluate every criterion of its task. Exit codes: 0 a grasp passes every "
+                    "criterion, 1 none does, 2 the specification has errors or usage errors.")
+    p.add_argument("paths", nargs="+", help=".gddl files or folders (one workspace)")
+    p.add_argument("--spec", required=True, help="the GraspSpecification (simple or qualified name)")
+    p.add_argument("--samples", type=_positive, default=100, help="approach poses to sample (default 100)")
+    p.add_argument("--seed", type=int, default=0, help="sampler seed (default 0)")
+    p.add_argument("--workers", type=_positive, default=1, help="worker processes (default 1)")
+    p.add_argument("--out", help="write the ranked grasps as JSON (schema gddl-plan/1)")
+    p.add_argument("--render", help="draw the best grasp to this PNG file")
+    p.set_defaults(func=cmd_plan)
+
+
+def _positive(text: str) -> int:
+    import argparse
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not an integer") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
+    return value
+
+
+def cmd_plan(args) -> int:
+    missing = [p for p in args.paths if not Path(p).exists()]
+    if missing:
+        print(f"gddl plan: no such file or folder: {', '.join(missing)}", file=sys.stderr)
+        return 2
+    analysis = analyze(args.paths)
+    if find_specification(analysis, args.spec) is None:
+        built = build_problem(analysis, args.spec)
+        print(f"gddl plan: {built.reason}", file=sys.stderr)
+        return 2
+    built = build_problem(analysis, args.spec, args.paths)
+    if isinstance(built, ProblemError):
+        return _report_error(built)
+    try:
+        result = plan(analysis, args.spec, samples=args.samples, seed=args.seed, workers=args.workers,
+                      problem=built)
+    except PlanError as error:
+        return _report_error(error.error)
+    for note in built.notes:
+        print(f"note: {note}")
+    print_table(result)
+    if args.out:
+        write_json(args.out, result)
+        print(f"wrote {args.out}")
+    if args.render and result.grasps:
+        render(args.render, built, result.grasps[0])
+        print(f"rendered {args.render}")
+    return 0 if any(g.passed for g in result.grasps) else 1
+
+
+def _report_error(error: ProblemError) -> int:
+    for d in error.diagnostics:
+        print(format_text(d))
+        for r in d.related:
+            print(f"    {_display(r.span.path)}:{r.span.line + 1}:{r.span.col + 1}: note: {r.message}")
+    print(f"gddl plan: {error.reason}", file=sys.stderr)
+    return 2
+
+
+def _display(path: str) -> str:
+    try:
+        return os.path.relpath(path)
+    except ValueError:
+        return path
+
+
+def print_table(result: PlanResult, rows: int = TABLE_ROWS) -> None:
+    """The ranked grasps (at most ``rows``) and a summary line."""
+    print(f"{result.specification}: {result.samples} samples, seed {result.seed}, "
+          f"{result.candidates} candidate grasp(s), {sum(g.passed for g in result.grasps)} passing "
+          f"every criterion ({result.timings.get('total', 0.0):.2f} s)")
+    if not result.grasps:
+        return
+    print(f"{'rank':>4}  {'pass':<4}  {'score':>7}  {'epsilon':>8}  {'contacts':>8}  "
+          f"{'wrist x, y, z (m)':<26}  failed criteria")
+    for g in result.grasps[:rows]:
+        failed = [f"{c.task.rsplit('.', 1)[-1]}.{c.criterion}" for c in g.criteria if not c.passed]
+        x, y, z = g.wrist_pose[:3, 3]
+        print(f"{g.rank:>4}  {'yes' if g.passed else 'no':<4}  {g.score:>7.4f}  {_epsilon(g):>8.4f}  "
+              f"{len(g.contacts):>8}  {f'{x:+.4f}, {y:+.4f}, {z:+.4f}':<26}  {', '.join(failed) or '-'}")
+    if len(result.grasps) > rows:
+        print(f"... {len(result.grasps) - rows} more (see --out)")
+    best = result.grasps[0]
+    print(f"best: {best.choice}; contacts: "
+          + ", ".join(f"{c.hand_link} on {c.object_link}" for c in best.contacts))
+
+
+def _epsilon(g: GraspResult) -> float:
+    for c in g.criteria:
+        if c.criterion in ("ForceClosure", "EpsilonQuality") and c.value is not None:
+            return float(c.value)
+    return float("nan")
+
+
+def render(path: str, problem: Problem, grasp: GraspResult) -> None:
+    """Draw ``grasp`` (object, hand, contacts, friction cones) to a PNG."""
+    from planner.render import render_grasp
+    object_parts = [_render_part(p.part, p.pose) for p in problem.object.parts]
+    poses = link_poses(problem.hand.tree, grasp.joints, grasp.wrist_pose, follow_mimics=False)
+    hand_parts = [_render_part(part, poses[link] @ part.origin)
+                  for link, parts in problem.hand.parts.items() for part in parts]
+    points = np.array([c.point for c in grasp.contacts]).reshape(-1, 3)
+    normals = np.array([c.normal for c in grasp.contacts]).reshape(-1, 3)
+    verdict = "passes every criterion" if grasp.passed else "fails some criterion"
+    render_grasp(path, object_parts, hand_parts, points, normals, problem.mu,
+                 f"{problem.specification}: grasp {grasp.rank} {verdict}")
+
+
+def _render_part(part, pose: np.ndarray) -> tuple:
+    if part.kind == "mesh":   # vertices are in the link frame
+        link_pose = pose @ np.linalg.inv(part.origin)
+        return ("mesh", link_pose, (part.vertices, part.faces))
+    return (part.kind, pose, tuple(part.dimensions))

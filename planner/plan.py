@@ -1,0 +1,229 @@
+"""Plan grasps for a ``GraspSpecification`` (thesis algorithm 1): sample approach poses,
+simulate each, evaluate every criterion, rank.
+
+``plan(analysis, spec_name, samples=N, seed=S, workers=K, progress=..., cancel=...)``
+
+* **Samples.**  ``samples`` approach poses in all, dealt round-robin to the feasible
+  subconfiguration choices (sample i goes to choice i mod #choices); each choice draws
+  its poses from its template's sampler with one ``numpy.random.Generator(seed)``, in
+  choice order, before anything is simulated, so a seed gives the same poses whatever
+  the number of workers.
+* **Candidates.**  Samples whose simulation succeeded with at least one contact; each
+  becomes a ``GraspResult``.  Ranking: grasps that pass every criterion first, then by
+  score (``planner.criteria``), then by sample index; rank 1 is the best.
+* **Workers.**  ``workers > 1`` runs chunks of samples in a ``multiprocessing`` pool.
+  Each worker rebuilds the problem from the analysed files' texts (so unsaved editor
+  buffers count) unless it inherited it (fork); the pool is spawn-safe.
+* **Progress and cancellation.**  ``progress(done, total)`` is called after every
+  simulated sample (serial) or finished chunk (workers); ``cancel()`` is polled as
+  often, and when it returns True the pool is terminated and ``PlanCancelled`` is
+  raised with the partial result.
+* **Timings** (seconds): ``problem``, ``sampling``, ``kinematics``, ``collision``,
+  ``hull`` (summed over workers), ``simulate`` and ``evaluate`` (wall, summed over
+  candidates), ``total`` (wall); also ``queries`` and ``objects`` (FCL distance calls
+  and posed FCL objects, counts).
+"""
+from __future__ import annotations
+
+import multiprocessing
+import os
+import time
+from dataclasses import dataclass
+from typing import Callable, Sequence
+
+import numpy as np
+
+from planner.criteria import DEFAULT_EDGES, evaluate
+from planner.problem import ChoiceModel, Problem, ProblemError, build_problem
+from planner.result import GraspResult, PlanResult
+from planner.sampling import ApproachPose, sample_approaches
+from planner.simulate import Settings, Simulator
+
+Progress = Callable[[int, int], None]
+Cancel = Callable[[], bool]
+CHUNK = 4   # samples per worker task: small, so progress and cancellation stay prompt
+
+
+class PlanError(Exception):
+    """The specification cannot be planned; ``error`` says why (with diagnostics)."""
+
+    def __init__(self, error: ProblemError) -> None:
+        super().__init__(error.reason)
+        self.error = error
+
+
+class PlanCancelled(Exception):
+    """``cancel()`` returned True; ``partial`` holds the grasps simulated so far."""
+
+    def __init__(self, partial: PlanResult) -> None:
+        super().__init__("planning was cancelled")
+        self.partial = partial
+
+
+@dataclass(frozen=True)
+class _Job:
+    """One sample to simulate: its index, choice (by position) and approach."""
+
+    index: int
+    choice: int
+    approach: ApproachPose
+
+
+def plan(analysis, spec_name: str, samples: int = 100, seed: int = 0, workers: int = 1,
+         progress: Progress | None = None, cancel: Cancel | None = None,
+         settings: Settings = Settings(), edges: int = DEFAULT_EDGES,
+         problem: Problem | None = None, context: str | None = None) -> PlanResult:
+    """Ranked grasps of specification ``spec_name`` (module docstring).
+
+    ``problem`` may be given when already built (for ``analysis`` and ``spec_name``);
+    ``context`` is a multiprocessing start method (default: the platform's).
+    Raises PlanError when the problem cannot be built, PlanCancelled on cancel."""
+    start = time.perf_counter()
+    if problem is None:
+        built = build_problem(analysis, spec_name)
+        if isinstance(built, ProblemError):
+            raise PlanError(built)
+        problem = built
+    t_problem = time.perf_counter() - start
+    t0 = time.perf_counter()
+    jobs = sample_jobs(problem, samples, seed)
+    t_sampling = time.perf_counter() - t0
+    totals = {"problem": t_problem, "sampling": t_sampling, "kinematics": 0.0, "collision": 0.0,
+              "hull": 0.0, "simulate": 0.0, "evaluate": 0.0, "queries": 0.0, "objects": 0.0}
+    graded: list[tuple[int, GraspResult]] = []
+
+    def result() -> PlanResult:
+        timings = dict(totals)
+        timings["total"] = time.perf_counter() - start
+        return PlanResult(problem.specification, problem.hand.qname, problem.object.qname, samples, seed,
+                          len(graded), rank(graded), timings)
+
+    done = 0
+    if workers <= 1 or len(jobs) <= CHUNK:
+        runner = _Runner(problem, settings, edges)
+        for job in jobs:
+            if cancel is not None and cancel():
+                raise PlanCancelled(result())
+            grasp = runner.run(job)
+            if grasp is not None:
+                graded.append((job.index, grasp))
+            done += 1
+            if progress is not None:
+                progress(done, len(jobs))
+        _add(totals, runner.totals())
+        return result()
+    texts = {path: fs.text for path, fs in analysis.files.items() if not path.endswith("stdlib/units.gddl")}
+    chunks = [jobs[i:i + CHUNK] for i in range(0, len(jobs), CHUNK)]
+    ctx = multiprocessing.get_context(context)
+    global _INHERITED
+    _INHERITED = (problem.specification, problem)       # fork: the workers reuse it
+    pool = ctx.Pool(min(workers, len(chunks)), initializer=_init_worker,
+                    initargs=(texts, problem.specification, settings, edges))
+    try:
+        for grasps, stats, count in pool.imap_unordered(_run_chunk, chunks):
+            graded.extend(grasps)
+            _add(totals, stats)
+            done += count
+            if progress is not None:
+                progress(done, len(jobs))
+            if cancel is not None and cancel():
+                pool.terminate()
+                raise PlanCancelled(result())
+        pool.close()
+    except BaseException:
+        pool.terminate()
+        raise
+    finally:
+        pool.join()
+        _INHERITED = None
+    return result()
+
+
+def sample_jobs(problem: Problem, samples: int, seed: int) -> list[_Job]:
+    """The samples, dealt round-robin to the choices (module docstring)."""
+    rng = np.random.default_rng(seed)
+    n = len(problem.choices)
+    counts = [len(range(c, samples, n)) for c in range(n)]
+    per_choice = [sample_approaches(choice.sampler, choice.approach_frame, count, rng)
+                  for choice, count in zip(problem.choices, counts)]
+    jobs = []
+    for i in range(samples):
+        c = i % n
+        jobs.append(_Job(i, c, per_choice[c][i // n]))
+    return jobs
+
+
+def rank(graded: Sequence[tuple[int, GraspResult]]) -> tuple[GraspResult, ...]:
+    """Grasps ordered best first (passed, score, sample index) with ranks 1..n."""
+    ordered = sorted(graded, key=lambda item: (not item[1].passed, -item[1].score, item[0]))
+    return tuple(GraspResult(rank=k + 1, score=g.score, passed=g.passed, wrist_pose=g.wrist_pose,
+                             joints=g.joints, choice=g.choice, contacts=g.contacts, criteria=g.criteria)
+                 for k, (_, g) in enumerate(ordered))
+
+
+class _Runner:
+    """Simulates and evaluates samples of one problem (one per process)."""
+
+    def __init__(self, problem: Problem, settings: Settings, edges: int) -> None:
+        self.problem = problem
+        self.simulator = Simulator(problem, settings)
+        self.edges = edges
+        self.hull = self.simulate = self.evaluate = 0.0
+
+    def run(self, job: _Job) -> GraspResult | None:
+        choice: ChoiceModel = self.problem.choices[job.choice]
+        t0 = time.perf_counter()
+        sim = self.simulator.simulate(choice, job.approach)
+        t1 = time.perf_counter()
+        self.simulate += t1 - t0
+        if not sim.ok or not sim.contacts:
+            return None
+        e = evaluate(self.problem, choice, sim, self.simulator, self.edges)
+        self.evaluate += time.perf_counter() - t1
+        self.hull += e.hull_seconds
+        return GraspResult(rank=0, score=e.score, passed=e.passed, wrist_pose=sim.wrist_pose,
+                           joints=dict(sim.joints), choice=choice.label, contacts=sim.contacts,
+                           criteria=e.criteria)
+
+    def totals(self) -> dict[str, float]:
+        s = self.simulator
+        return {"kinematics": s.timings["kinematics"], "collision": s.timings["collision"],
+                "hull": self.hull, "simulate": self.simulate, "evaluate": self.evaluate,
+                "queries": float(s.counts["queries"]), "objects": float(s.counts["objects"])}
+
+
+def _add(totals: dict[str, float], more: dict[str, float]) -> None:
+    for key, value in more.items():
+        totals[key] = totals.get(key, 0.0) + value
+
+
+# ---- worker processes ----------------------------------------------------------------
+
+_INHERITED: tuple[str, Problem] | None = None
+_WORKER: _Runner | None = None
+
+
+def _init_worker(texts: dict[str, str], spec_name: str, settings: Settings, edges: int) -> None:
+    global _WORKER
+    if _INHERITED is not None and _INHERITED[0] == spec_name:
+        problem = _INHERITED[1]
+    else:
+        from gddl_lang.analysis import analyze
+        analysis = analyze([], overlays=texts)
+        built = build_problem(analysis, spec_name)
+        if isinstance(built, ProblemError):
+            raise RuntimeError(f"worker {os.getpid()} cannot rebuild the problem: {built.reason}")
+        problem = built
+    _WORKER = _Runner(problem, settings, edges)
+
+
+def _run_chunk(jobs: list[_Job]) -> tuple[list[tuple[int, GraspResult]], dict[str, float], int]:
+    runner = _WORKER
+    before = runner.totals()
+    out = []
+    for job in jobs:
+        grasp = runner.run(job)
+        if grasp is not None:
+            out.append((job.index, grasp))
+    after = runner.totals()
+    return out, {k: after[k] - before[k] for k in after}, len(jobs)
