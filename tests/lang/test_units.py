@@ -55,7 +55,7 @@ def test_thesis_gram_is_a_gram(tmp_path, listings):
 def test_user_units_extend_the_library():
     analysis = analyze(SPRAY_WORKSPACE)
     inch = analysis.lookup("lab.units.inch")
-    sampler = analysis.lookup("rear_approach_sampler")
+    sampler = analysis.lookup("wide_rear_approach_sampler")
     assert inch is not None
     assert analysis.si(sampler.position.v.high) == pytest.approx(0.4 * 0.0254)
     assert analysis.si(sampler.roll.low) == pytest.approx(-math.radians(10))
