@@ -38,6 +38,8 @@ from dataclasses import dataclass, field
 from typing import Literal
 
 import fcl
+import math
+
 import numpy as np
 
 Kind = Literal["box", "sphere", "cylinder", "cone", "mesh"]
@@ -250,13 +252,22 @@ def _positive(values, count: int, name: str) -> tuple[float, ...]:
 
 
 def _rigid_pose(pose: np.ndarray) -> np.ndarray:
+    # Called for every FCL object the planner creates (thousands per plan): the checks
+    # run on Python floats, which for a 4x4 matrix is several times cheaper than numpy's
+    # per-call overhead (np.allclose alone cost more than the FCL query).
     t = np.asarray(pose, dtype=float)
-    if t.shape != (4, 4) or not np.all(np.isfinite(t)):
+    if t.shape != (4, 4):
         raise ValueError(f"pose must be a finite (4, 4) matrix, got shape {t.shape}")
-    r = t[:3, :3]
-    if (not np.allclose(t[3], (0.0, 0.0, 0.0, 1.0))
-            or not np.allclose(r.T @ r, np.eye(3), atol=_ROTATION_TOLERANCE)
-            or np.linalg.det(r) < 0):
+    (a, b, c, _), (d, e, f, _), (g, h, i, _), last = t.tolist()
+    if not all(math.isfinite(x) for row in ((a, b, c, d, e, f, g, h, i), t[:3, 3].tolist(), last) for x in row):
+        raise ValueError(f"pose must be a finite (4, 4) matrix, got shape {t.shape}")
+    tol = _ROTATION_TOLERANCE
+    columns_orthonormal = (abs(a * a + d * d + g * g - 1) <= tol and abs(b * b + e * e + h * h - 1) <= tol
+                           and abs(c * c + f * f + i * i - 1) <= tol and abs(a * b + d * e + g * h) <= tol
+                           and abs(a * c + d * f + g * i) <= tol and abs(b * c + e * f + h * i) <= tol)
+    det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
+    if (max(abs(last[0]), abs(last[1]), abs(last[2]), abs(last[3] - 1)) > 1e-8
+            or not columns_orthonormal or det < 0):
         raise ValueError("pose must be rigid: orthonormal rotation with det +1, last row 0 0 0 1")
     t = t.copy()
     t.setflags(write=False)  # the FCL object would not follow later edits

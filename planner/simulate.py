@@ -52,6 +52,7 @@ Units: metres, radians; poses (4, 4) in the object's base frame.
 """
 from __future__ import annotations
 
+import itertools
 import math
 import time
 from dataclasses import dataclass, field
@@ -157,67 +158,75 @@ class Obstacles:
         inside a primitive; for a mesh, to its bounding sphere."""
         if self._frames is None:
             self._frames = _frames(self.placed)
-        stacked, offsets, half, kinds = self._frames
-        # local_k = (p - o_k) R_k = p R_k - o_k R_k, for every obstacle k in one product
+        stacked, offsets, half, kinds, unsort = self._frames
+        # local_k = (p - o_k) R_k = p R_k - o_k R_k, for every obstacle k in one product;
+        # obstacles are sorted by kind, so each kind is a slice (no copies, no masks)
         local = (points @ stacked).reshape(points.shape[0], -1, 3)
-        local -= offsets[None]
-        out = None
-        if kinds["box"] is not None:
-            q = np.abs(local)
-            q -= half[None]
+        local -= offsets
+        out = np.empty(local.shape[:2])
+        box, cyl, sph = kinds
+        if box.stop > box.start:
+            q = np.abs(local[:, box])
+            q -= half[box]
             inside = q.max(axis=2)
             np.minimum(inside, 0.0, out=inside)
             np.maximum(q, 0.0, out=q)
-            q *= q
-            out = np.sqrt(q.sum(axis=2))
-            out += inside
-        if kinds["cylinder"] is not None:
-            radial = np.hypot(local[..., 0], local[..., 1])
-            radial -= half[None, :, 0]
-            axial = np.abs(local[..., 2])
-            axial -= half[None, :, 2]
+            d = np.sqrt((q * q).sum(axis=2))
+            d += inside
+            out[:, box] = d
+        if cyl.stop > cyl.start:
+            loc = local[:, cyl]
+            radial = np.hypot(loc[..., 0], loc[..., 1])
+            radial -= half[cyl, 0]
+            axial = np.abs(loc[..., 2])
+            axial -= half[cyl, 2]
             inside = np.maximum(radial, axial)
             np.minimum(inside, 0.0, out=inside)
-            cyl = np.hypot(np.maximum(radial, 0.0), np.maximum(axial, 0.0))
-            cyl += inside
-            out = cyl if out is None else np.where(kinds["cylinder"], cyl, out)
-        if kinds["sphere"] is not None:
-            sph = np.sqrt((local * local).sum(axis=2))
-            sph -= half[None, :, 0]
-            out = sph if out is None else np.where(kinds["sphere"], sph, out)
-        return out
+            np.maximum(radial, 0.0, out=radial)
+            np.maximum(axial, 0.0, out=axial)
+            d = np.sqrt(radial * radial + axial * axial)
+            d += inside
+            out[:, cyl] = d
+        if sph.stop > sph.start:
+            loc = local[:, sph]
+            d = np.sqrt((loc * loc).sum(axis=2))
+            d -= half[sph, 0]
+            out[:, sph] = d
+        return out[:, unsort] if unsort is not None else out
 
 
 def _frames(placed: list[PlacedPart]):
-    """Obstacle frames for ``Obstacles.distances``: the rotations side by side
-    (3, 3k), the origins in their own frames (k, 3), half extents (k, 3) (box: half sides; cylinder and cone: radius,
-    radius, half length; sphere and mesh: radius) and per kind a (1, k) mask, or
-    None when no obstacle is of that kind.  A cone is
+    """Obstacle frames for ``Obstacles.distances``, the obstacles ordered by kind (boxes,
+    cylinders, spheres): the rotations side by side (3, 3k), the origins in their own
+    frames (k, 3), half extents (k, 3) (box: half sides; cylinder and cone: radius,
+    radius, half length; sphere and mesh: radius), the three kinds' slices, and the
+    permutation back to the obstacles' order (None when already in order). A cone is
     bounded by its cylinder and a mesh by its bounding sphere (lower bounds)."""
+    group = {"box": 0, "cylinder": 1, "cone": 1}
+    order = sorted(range(len(placed)), key=lambda i: group.get(placed[i].part.kind, 2))
     k = len(placed)
     rotations, origins, half = np.zeros((k, 3, 3)), np.zeros((k, 3)), np.zeros((k, 3))
-    kinds = {name: np.zeros(k, dtype=bool) for name in ("box", "cylinder", "sphere")}
-    for i, p in enumerate(placed):
+    counts = [0, 0, 0]
+    for j, i in enumerate(order):
+        p = placed[i]
         kind, dims = p.part.kind, p.part.dimensions
+        counts[group.get(kind, 2)] += 1
         if kind == "mesh":
-            rotations[i], origins[i], half[i] = np.eye(3), p.center, p.part.radius
-            kinds["sphere"][i] = True
+            rotations[j], origins[j], half[j] = np.eye(3), p.center, p.part.radius
             continue
-        rotations[i], origins[i] = p.pose[:3, :3], p.pose[:3, 3]
+        rotations[j], origins[j] = p.pose[:3, :3], p.pose[:3, 3]
         if kind == "box":
-            half[i] = 0.5 * np.asarray(dims)
-            kinds["box"][i] = True
+            half[j] = 0.5 * np.asarray(dims)
         elif kind in ("cylinder", "cone"):
-            half[i] = (dims[0], dims[0], 0.5 * dims[1])
-            kinds["cylinder"][i] = True
+            half[j] = (dims[0], dims[0], 0.5 * dims[1])
         else:
-            half[i] = dims[0]
-            kinds["sphere"][i] = True
+            half[j] = dims[0]
     stacked = np.concatenate(list(rotations), axis=1) if k else np.zeros((3, 0))   # (3, 3k)
     offsets = np.einsum("ki,kij->kj", origins, rotations)                            # o_k R_k
-    masks = {name: (mask[None] if mask.any() else None) for name, mask in kinds.items()}
-    return stacked, offsets, half, masks
-
+    b, c = counts[0], counts[0] + counts[1]
+    slices = (slice(0, b), slice(b, c), slice(c, k))
+    unsort = np.argsort(order) if order != list(range(k)) else None
+    return stacked, offsets, half, slices, unsort
 
 def point_distance(kind: str, dims: tuple[float, ...], pose: np.ndarray, points: np.ndarray,
                    center: np.ndarray, radius: float) -> np.ndarray:
@@ -369,6 +378,7 @@ class Simulator:
         self._closings: dict[str, _Closing] = {}
         self._posed: dict[int, col.CollisionObject] = {}
         self.counts = {"queries": 0, "objects": 0}
+        self._layouts: dict = {}      # (cover, parts) -> (row starts, radii column) for _cover_bounds
         self.timings = {"kinematics": 0.0, "collision": 0.0}
 
     # ---- public ---------------------------------------------------------------------
@@ -726,11 +736,19 @@ class Simulator:
 
     def _cover_bounds(self, parts: list[int], poses: Mapping[str, np.ndarray], obstacles: Obstacles,
                       cover_centers: list[np.ndarray], cover_radii: list[np.ndarray]) -> np.ndarray:
-        centers = [cover_centers[i] @ poses[self.part_links[i]][:3, :3].T + poses[self.part_links[i]][:3, 3]
-                   for i in parts]
-        starts = np.cumsum([0] + [len(c) for c in centers[:-1]])
-        radii = np.concatenate([cover_radii[i] for i in parts])
-        d = obstacles.distances(np.concatenate(centers)) - radii[:, None]
+        key = (id(cover_radii), tuple(parts))
+        layout = self._layouts.get(key)
+        if layout is None:      # which rows belong to which part: the same for every step
+            sizes = [len(cover_centers[i]) for i in parts]
+            layout = ([0] + list(itertools.accumulate(sizes))[:-1],
+                      np.concatenate([cover_radii[i] for i in parts])[:, None])
+            self._layouts[key] = layout
+        starts, radii = layout
+        links = self.part_links
+        centers = np.concatenate([cover_centers[i] @ poses[links[i]][:3, :3].T + poses[links[i]][:3, 3]
+                                  for i in parts])
+        d = obstacles.distances(centers)
+        d -= radii
         return np.minimum.reduceat(d, starts, axis=0)
 
     def _probe(self, parts: list[int], poses: Mapping[str, np.ndarray], obstacles: Obstacles,
