@@ -23,11 +23,13 @@ setup_editors() {
 case "${1:-}" in
   run)
     setup_python
-    # The example has one deliberate error: the one-DOF gripper cannot hold the bottle
-    # and pull the trigger (hand-cannot-perform-task). Exit 1 is that expected outcome.
-    status=0; .venv/bin/gddl check examples/spray_bottle examples/hands || status=$?
-    [ "$status" -le 1 ] || exit "$status"
-    echo "(expected: exactly one error, the gripper specification; the SDH one is feasible)"
+    # The main job: plan grasps of the spray bottle with the Schunk SDH (thesis chapter 7):
+    # a ranked table, the JSON result and a picture of the best grasp in .gddl/results/.
+    # (The workspace's one deliberate error, the gripper specification, does not concern
+    # this specification; `gddl check examples/spray_bottle examples/hands` lists it.)
+    mkdir -p .gddl/results
+    .venv/bin/gddl plan examples/spray_bottle examples/hands --spec sdh_spray_with_spray_bottle \
+      --samples 60 --seed 0 --out .gddl/results/sdh_spray.json --render .gddl/results/sdh_spray.png
     ;;
   test)
     setup_python

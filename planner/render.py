@@ -40,7 +40,7 @@ HAND_COLOUR = (0.18, 0.42, 0.80)
 CONTACT_COLOUR = (0.85, 0.10, 0.10)
 CONE_COLOUR = (0.95, 0.55, 0.10)
 _SEGMENTS = 24            # facets around a cylinder, cone or sphere
-_CONE_FRACTION = 0.12     # friction cone height as a fraction of the scene's size
+_CONE_FRACTION = 0.06     # friction cone height as a fraction of the scene's size
 _LIGHT = np.array([-0.4, -0.5, 0.77]) / np.linalg.norm([-0.4, -0.5, 0.77])   # unit light direction
 
 
