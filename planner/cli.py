@@ -16,7 +16,6 @@ import numpy as np
 from gddl_lang.analysis import analyze
 from gddl_lang.cli import format_text
 
-from planner.kinematics import link_poses
 from planner.plan import PlanError, plan
 from planner.problem import Problem, ProblemError, build_problem, find_specification
 from planner.result import GraspResult, PlanResult, write_json
@@ -129,19 +128,9 @@ def _epsilon(g: GraspResult) -> float:
 def render(path: str, problem: Problem, grasp: GraspResult) -> None:
     """Draw ``grasp`` (object, hand, contacts, friction cones) to a PNG."""
     from planner.render import render_grasp
-    object_parts = [_render_part(p.part, p.pose) for p in problem.object.parts]
-    poses = link_poses(problem.hand.tree, grasp.joints, grasp.wrist_pose, follow_mimics=False)
-    hand_parts = [_render_part(part, poses[link] @ part.origin)
-                  for link, parts in problem.hand.parts.items() for part in parts]
+    from planner.scene import hand_parts, object_parts
     points = np.array([c.point for c in grasp.contacts]).reshape(-1, 3)
     normals = np.array([c.normal for c in grasp.contacts]).reshape(-1, 3)
     verdict = "passes every criterion" if grasp.passed else "fails some criterion"
-    render_grasp(path, object_parts, hand_parts, points, normals, problem.mu,
-                 f"{problem.specification}: grasp {grasp.rank} {verdict}")
-
-
-def _render_part(part, pose: np.ndarray) -> tuple:
-    if part.kind == "mesh":   # vertices are in the link frame
-        link_pose = pose @ np.linalg.inv(part.origin)
-        return ("mesh", link_pose, (part.vertices, part.faces))
-    return (part.kind, pose, tuple(part.dimensions))
+    render_grasp(path, [p[1:] for p in object_parts(problem)], [p[1:] for p in hand_parts(problem, grasp)],
+                 points, normals, problem.mu, f"{problem.specification}: grasp {grasp.rank} {verdict}")
