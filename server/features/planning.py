@@ -36,6 +36,7 @@ class Run:
 def register(server) -> None:
     server.plans = {}           # spec qname -> Run (running)
     server.plan_results = {}    # spec qname -> the last "done" event
+    server.plan_results_read = set()   # specs whose saved result was looked for
     server.result_providers.append(lambda path: result_diagnostics(server, path))
 
     def specs_in(path: str) -> list[m.SpecificationDecl]:
@@ -218,7 +219,9 @@ def result_diagnostics(server, path: str) -> list[lsp.Diagnostic]:
     fs = analysis.files.get(path) if analysis is not None else None
     out = []
     for _, decl in fs.decls if fs is not None else ():
-        done = server.plan_results.get(decl.qname) if isinstance(decl, m.SpecificationDecl) else None
+        if not isinstance(decl, m.SpecificationDecl):
+            continue
+        done = server.plan_results.get(decl.qname) or _saved_result(server, decl)
         if done:
             out.append(lsp.Diagnostic(
                 range=server.range(decl.name_span), severity=lsp.DiagnosticSeverity.Information,
@@ -226,6 +229,23 @@ def result_diagnostics(server, path: str) -> list[lsp.Diagnostic]:
                 message=f"last plan: {summary_text(done['summary'])} ({Path(done['result']).name})",
                 data={"result": done["result"]}))
     return out
+
+
+def _saved_result(server, spec: m.SpecificationDecl) -> dict | None:
+    """The result a plan wrote in an earlier session (read once per specification)."""
+    if spec.qname in server.plan_results_read:
+        return None
+    server.plan_results_read.add(spec.qname)
+    from planner.report import summary
+    from planner.result import read_json
+    path = results_folder(server, spec.span.path) / f"{_file_name(spec.qname)}.json"
+    try:
+        plan = read_json(path)
+    except (OSError, ValueError):
+        return None
+    done = {"event": "done", "result": str(path), "summary": summary(plan)}
+    server.plan_results[spec.qname] = done
+    return done
 
 
 def results_folder(server, path: str) -> Path:

@@ -117,3 +117,20 @@ async def test_cancel_stops_the_planner_within_a_second_and_hover_answers_meanwh
         await asyncio.sleep(0.02)
     result = await asyncio.wait_for(task, 10)
     assert result["status"] == "cancelled"
+
+
+async def test_a_saved_result_shows_after_a_restart(workspace_dir):
+    # A new server on the same folder finds the result the plan above wrote.
+    from pytest_lsp import ClientServerConfig
+
+    from .conftest import SERVER, start
+    assert (workspace_dir / ".gddl" / "results" / f"{SPEC}.json").is_file()
+    client = await ClientServerConfig(server_command=SERVER).start()
+    try:
+        await start(client, workspace_dir)
+        uri = (workspace_dir / "spray_bottle" / "prototype.gddl").as_uri()
+        diags = await wait_for_diagnostics(client, uri, lambda ds: any(d.code == "plan-result" for d in ds))
+        assert "last plan" in next(d for d in diags if d.code == "plan-result").message
+    finally:
+        await client.shutdown_session()
+        await client.stop()
