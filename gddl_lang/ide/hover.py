@@ -20,6 +20,7 @@ from ..binder import kind_label
 from ..evaluate import UnitEvaluator
 from ..span import Span
 from .locate import IMPORT, QUANTITY, Named, Target, at, named_at, parent_of, symbol_of
+from .outline import element_type
 from .si_text import dimension_text, si_text
 
 
@@ -117,11 +118,9 @@ def describe(analysis: Analysis, decl: m.Decl) -> str:
 
 
 def _type_name(decl: m.Decl) -> str:
-    for attr in ("region_kind", "manipulator_kind", "task_kind", "sampler_kind", "wrench_kind",
-                 "part_kind"):
-        value = getattr(decl, attr, None)
-        if value:
-            return f"`{value}`"
+    written = element_type(decl)
+    if written:
+        return f"`{written}`"
     if isinstance(decl, m.ScaledUnitDecl):
         return "`ScaledUnit`"
     return ""

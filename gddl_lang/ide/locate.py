@@ -12,15 +12,16 @@ from __future__ import annotations
 
 import bisect
 import re
-import weakref
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Callable
 
 from .. import model as m
 from ..analysis import Analysis
 from ..binder import Symbol
 from ..source import FileSyntax
 from ..span import Span
+from .memo import per_object
 
 REFERENCE, DECLARATION, QUANTITY, IMPORT = "reference", "declaration", "quantity", "import"
 IDENT = re.compile(r"[^\W\d]\w*")
@@ -115,16 +116,7 @@ class FileIndex:
         return None
 
 
-_FILE_INDEXES: "weakref.WeakKeyDictionary[FileSyntax, FileIndex]" = weakref.WeakKeyDictionary()
-
-
-def file_index(fs: FileSyntax) -> FileIndex:
-    """The index of `fs`, built on first use and kept while `fs` lives."""
-    idx = _FILE_INDEXES.get(fs)
-    if idx is None:
-        idx = FileIndex(fs)
-        _FILE_INDEXES[fs] = idx
-    return idx
+file_index: Callable[[FileSyntax], FileIndex] = per_object(FileIndex)   # built once per file
 
 
 def walk(decl: m.Decl):
@@ -181,15 +173,7 @@ class AnalysisIndex:
             self.robots_by_path.setdefault(robot.span.path, robot)
 
 
-_ANALYSIS_INDEXES: "weakref.WeakKeyDictionary[Analysis, AnalysisIndex]" = weakref.WeakKeyDictionary()
-
-
-def analysis_index(analysis: Analysis) -> AnalysisIndex:
-    idx = _ANALYSIS_INDEXES.get(analysis)
-    if idx is None:
-        idx = AnalysisIndex(analysis)
-        _ANALYSIS_INDEXES[analysis] = idx
-    return idx
+analysis_index: Callable[[Analysis], AnalysisIndex] = per_object(AnalysisIndex)   # once per analysis
 
 
 def symbol_of(analysis: Analysis, decl: m.Decl) -> Symbol | None:

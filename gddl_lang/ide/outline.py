@@ -7,7 +7,6 @@ works on broken text. Nested declarations are whatever `Decl.children()` gives.
 from __future__ import annotations
 
 import re
-import weakref
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -16,6 +15,7 @@ from ..analysis import STDLIB_PATH, Analysis
 from ..binder import kind_label
 from ..source import FileSyntax
 from ..span import Span
+from .memo import per_object
 
 _MASKED = re.compile(r'"(?:[^"\\\n]|\\.)*"?|\'(?:[^\'\\\n]|\\.)*\'?|//[^\n]*|/\*.*?(?:\*/|\Z)', re.S)
 _PACKAGE = re.compile(r"\bpackage\s+([^\W\d]\w*(?:\s*\.\s*[^\W\d]\w*)*)\s*\{")
@@ -116,15 +116,7 @@ class _Scan:
         self.packages = _packages(fs, self.code, self.close)
 
 
-_SCANS: "weakref.WeakKeyDictionary[FileSyntax, _Scan]" = weakref.WeakKeyDictionary()
-
-
-def _scan(fs: FileSyntax) -> _Scan:
-    scan = _SCANS.get(fs)
-    if scan is None:
-        scan = _Scan(fs)
-        _SCANS[fs] = scan
-    return scan
+_scan = per_object(_Scan)
 
 
 def _packages(fs: FileSyntax, code: str, close: dict[int, int | None]) -> list[PackageBlock]:
@@ -150,12 +142,18 @@ def package_blocks(fs: FileSyntax) -> list[PackageBlock]:
 
 # ---- document symbols -------------------------------------------------------------------
 def _detail(decl: m.Decl) -> str:
-    for attr in ("region_kind", "manipulator_kind", "task_kind", "sampler_kind", "wrench_kind",
-                 "part_kind"):
+    written = element_type(decl)
+    return f"{kind_label(decl.kind)} ({written})" if written else kind_label(decl.kind)
+
+
+def element_type(decl: m.Decl) -> str | None:
+    """The element type as written where a kind has several (`VirtualLink`, `Gripper`,
+    `JointActivationTask`, `PlanarPoseSampler`, ...), else None."""
+    for attr in ("region_kind", "manipulator_kind", "task_kind", "sampler_kind", "wrench_kind", "part_kind"):
         value = getattr(decl, attr, None)
         if value:
-            return f"{kind_label(decl.kind)} ({value})"
-    return kind_label(decl.kind)
+            return value
+    return None
 
 
 def outline_of(decl: m.Decl) -> OutlineSymbol:
