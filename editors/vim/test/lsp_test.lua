@@ -7,14 +7,8 @@ local root = vim.fn.fnamemodify(here, ':h')
 local out = os.getenv('GDDL_VIM_TEST_OUT') or (here .. '/lsp_test.out')
 local record = assert(os.getenv('GDDL_FAKE_LSP_RECORD'), 'GDDL_FAKE_LSP_RECORD must be set')
 local python = os.getenv('GDDL_PYTHON') or 'python3'
-local results, failed = {}, 0
-
-local function check(ok, what)
-  table.insert(results, (ok and 'ok ' or 'not ok ') .. what)
-  if not ok then
-    failed = failed + 1
-  end
-end
+local harness = dofile(here .. '/harness.lua')
+local check, clients = harness.check, harness.clients
 
 local function records()
   local list = {}
@@ -34,14 +28,8 @@ local function find(pred)
   end
 end
 
-local function clients(bufnr)
-  if vim.lsp.get_clients then
-    return vim.lsp.get_clients({ bufnr = bufnr })
-  end
-  return vim.tbl_values(vim.lsp.buf_get_clients(bufnr))
-end
 
-local ok, err = pcall(function()
+harness.run(out, function()
   vim.opt.runtimepath:prepend(root)
   vim.cmd('filetype plugin indent on')
   require('gddl.lsp').setup({ cmd = { python, here .. '/fake_lsp_server.py' } })
@@ -82,9 +70,3 @@ local ok, err = pcall(function()
     return find(function(r) return r.received and r.received.method == 'exit' end) ~= nil
   end, 50), 'stopping the client shuts the server down')
 end)
-if not ok then
-  check(false, 'error: ' .. tostring(err))
-end
-table.insert(results, string.format('%d passed, %d failed', #results - failed, failed))
-vim.fn.writefile(results, out)
-vim.cmd(failed > 0 and 'cquit!' or 'qall!')

@@ -12,15 +12,8 @@ GDDL_VIM_TEST_OUT="$out" GDDL_FAKE_LSP_RECORD="$record" GDDL_PYTHON="$python" \
   timeout 120 nvim --headless -u NONE -i NONE -n -c "luafile $here/lsp_test.lua" </dev/null >/dev/null 2>&1
 rc=$?
 echo "== $(nvim --version | head -n 1)"
+. "$here/report.sh"
 status=0
-if [ ! -s "$out" ]; then
-  echo "lsp_test: nvim exited with $rc and wrote no results"
-  status=1
-else
-  grep '^not ok' "$out" || true
-  summary="$(tail -n 1 "$out")"
-  echo "lsp: $summary"
-  if [ "$rc" -ne 0 ] || ! grep -q ' 0 failed$' <<<"$summary"; then status=1; fi
-fi
+report_results "lsp" "$out" "$rc" || status=1
 rm -f "$out" "$record"
 exit "$status"

@@ -6,21 +6,9 @@ local root = vim.fn.fnamemodify(here, ':h')
 local out = assert(os.getenv('GDDL_VIM_TEST_OUT'), 'GDDL_VIM_TEST_OUT must be set')
 local ws = assert(os.getenv('GDDL_TEST_WORKSPACE'), 'GDDL_TEST_WORKSPACE must be set')
 local python = os.getenv('GDDL_PYTHON') or 'python3'
-local results, failed = {}, 0
+local harness = dofile(here .. '/harness.lua')
+local check, clients = harness.check, harness.clients
 
-local function check(ok, what)
-  table.insert(results, (ok and 'ok ' or 'not ok ') .. what)
-  if not ok then
-    failed = failed + 1
-  end
-end
-
-local function clients(bufnr)
-  if vim.lsp.get_clients then
-    return vim.lsp.get_clients({ bufnr = bufnr })
-  end
-  return vim.tbl_values(vim.lsp.buf_get_clients(bufnr))
-end
 
 -- The 0-based (line, UTF-16 column) of the first `marker` in the buffer, plus `delta`.
 local function find(bufnr, marker, delta)
@@ -42,7 +30,7 @@ local function request(bufnr, method, position)
   end
 end
 
-local ok, err = pcall(function()
+harness.run(out, function()
   vim.opt.runtimepath:prepend(root)
   vim.cmd('filetype plugin indent on')
   require('gddl.lsp').setup({ cmd = { python, '-m', 'server.main', '--stdio' } })
@@ -107,9 +95,3 @@ local ok, err = pcall(function()
   end, 50)
   check(report, 'the plan report opens in a buffer (window/showDocument)')
 end)
-if not ok then
-  check(false, 'no error in the test: ' .. tostring(err))
-end
-table.insert(results, string.format('%d passed, %d failed', #results - failed, failed))
-vim.fn.writefile(results, out)
-vim.cmd(failed == 0 and 'qall!' or 'cquit!')

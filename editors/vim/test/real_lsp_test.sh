@@ -14,15 +14,8 @@ mkdir "$ws/.git"   # the root marker, so the workspace is the copy, not one fold
   timeout 180 nvim --headless -u NONE -i NONE -n -c "luafile $here/real_lsp_test.lua" </dev/null >/dev/null 2>&1)
 rc=$?
 echo "== $(nvim --version | head -n 1), real gddl-lsp"
+. "$here/report.sh"
 status=0
-if [ ! -s "$out" ]; then
-  echo "real_lsp_test: nvim exited with $rc and wrote no results"
-  status=1
-else
-  grep '^not ok' "$out" || true
-  summary="$(tail -n 1 "$out")"
-  echo "real lsp: $summary"
-  if [ "$rc" -ne 0 ] || ! grep -q ' 0 failed$' <<<"$summary"; then status=1; fi
-fi
+report_results "real lsp" "$out" "$rc" || status=1
 rm -rf "$ws" "$out"
 exit "$status"
