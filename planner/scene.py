@@ -28,9 +28,9 @@ def object_parts(problem: Problem) -> list[Posed]:
 
 def hand_parts(problem: Problem, grasp: GraspResult) -> list[Posed]:
     """The hand's parts with its joints at the grasp's values and its base at the grasp's
-    wrist pose."""
-    dofs = {name: value for name, value in grasp.joints.items() if name in problem.hand.tree.dofs}
-    poses = link_poses(problem.hand.tree, dofs, grasp.wrist_pose)
+    wrist pose. Mimic joints take their own simulated values: a jaw that stopped on
+    contact is not where its master's multiplier would put it."""
+    poses = link_poses(problem.hand.tree, dict(grasp.joints), grasp.wrist_pose, follow_mimics=False)
     return [posed(link, part, poses[link] @ part.origin)
             for link, parts in problem.hand.parts.items() for part in parts if link in poses]
 
