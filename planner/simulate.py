@@ -138,9 +138,13 @@ class Obstacles:
     exact point distances for primitives (a bounding sphere for meshes)."""
 
     def __init__(self, placed: list[PlacedPart], links: list[str], is_object: list[bool]) -> None:
+        # Kept ordered by kind (boxes, cylinders and cones, the rest), so that
+        # `distances` works on one slice per kind; every index k refers to this order.
+        order = sorted(range(len(placed)), key=lambda i: _KIND_GROUP.get(placed[i].part.kind, 2))
+        placed = [placed[i] for i in order]
         self.placed = placed
-        self.links = links
-        self.is_object = np.array(is_object, dtype=bool)
+        self.links = [links[i] for i in order]
+        self.is_object = np.array([is_object[i] for i in order], dtype=bool)
         self._objects: list[col.CollisionObject | None] = [p.obj for p in placed]
         self._frames = None
         self.thickness = np.array([p.part.thickness for p in placed])
@@ -158,7 +162,7 @@ class Obstacles:
         inside a primitive; for a mesh, to its bounding sphere."""
         if self._frames is None:
             self._frames = _frames(self.placed)
-        stacked, offsets, half, kinds, unsort = self._frames
+        stacked, offsets, half, kinds = self._frames
         # local_k = (p - o_k) R_k = p R_k - o_k R_k, for every obstacle k in one product;
         # obstacles are sorted by kind, so each kind is a slice (no copies, no masks)
         local = (points @ stacked).reshape(points.shape[0], -1, 3)
@@ -192,25 +196,25 @@ class Obstacles:
             d = np.sqrt((loc * loc).sum(axis=2))
             d -= half[sph, 0]
             out[:, sph] = d
-        return out[:, unsort] if unsort is not None else out
+        return out
+
+
+_KIND_GROUP = {"box": 0, "cylinder": 1, "cone": 1}
 
 
 def _frames(placed: list[PlacedPart]):
-    """Obstacle frames for ``Obstacles.distances``, the obstacles ordered by kind (boxes,
-    cylinders, spheres): the rotations side by side (3, 3k), the origins in their own
-    frames (k, 3), half extents (k, 3) (box: half sides; cylinder and cone: radius,
-    radius, half length; sphere and mesh: radius), the three kinds' slices, and the
-    permutation back to the obstacles' order (None when already in order). A cone is
-    bounded by its cylinder and a mesh by its bounding sphere (lower bounds)."""
-    group = {"box": 0, "cylinder": 1, "cone": 1}
-    order = sorted(range(len(placed)), key=lambda i: group.get(placed[i].part.kind, 2))
+    """Obstacle frames for ``Obstacles.distances`` (the obstacles ordered by kind: boxes,
+    cylinders and cones, spheres and meshes): the rotations side by side (3, 3k), the
+    origins in their own frames (k, 3), half extents (k, 3) (box: half sides; cylinder
+    and cone: radius, radius, half length; sphere and mesh: radius) and the three
+    kinds' slices. A cone is bounded by its cylinder and a mesh by its bounding sphere
+    (lower bounds)."""
     k = len(placed)
     rotations, origins, half = np.zeros((k, 3, 3)), np.zeros((k, 3)), np.zeros((k, 3))
     counts = [0, 0, 0]
-    for j, i in enumerate(order):
-        p = placed[i]
+    for j, p in enumerate(placed):
         kind, dims = p.part.kind, p.part.dimensions
-        counts[group.get(kind, 2)] += 1
+        counts[_KIND_GROUP.get(kind, 2)] += 1
         if kind == "mesh":
             rotations[j], origins[j], half[j] = np.eye(3), p.center, p.part.radius
             continue
@@ -224,9 +228,7 @@ def _frames(placed: list[PlacedPart]):
     stacked = np.concatenate(list(rotations), axis=1) if k else np.zeros((3, 0))   # (3, 3k)
     offsets = np.einsum("ki,kij->kj", origins, rotations)                            # o_k R_k
     b, c = counts[0], counts[0] + counts[1]
-    slices = (slice(0, b), slice(b, c), slice(c, k))
-    unsort = np.argsort(order) if order != list(range(k)) else None
-    return stacked, offsets, half, slices, unsort
+    return stacked, offsets, half, (slice(0, b), slice(b, c), slice(c, k))
 
 def point_distance(kind: str, dims: tuple[float, ...], pose: np.ndarray, points: np.ndarray,
                    center: np.ndarray, radius: float) -> np.ndarray:
@@ -764,8 +766,10 @@ class Simulator:
         if self.settings.sweep_step is not None:
             steps = np.full(len(parts), self.step)
         else:   # less than the part plus the thinnest obstacle within reach: nothing tunnels
-            close = np.where(bound < _MAX_STEP, obstacles.thickness[None, :], np.inf).min(axis=1)
-            steps = np.clip(TUNNEL_FRACTION * (self.thickness[parts] + close), 4 * self.settings.tolerance, _MAX_STEP)
+            close = np.where(bound < _MAX_STEP, obstacles.thickness, np.inf).min(axis=1)
+            close += self.thickness[parts]
+            close *= TUNNEL_FRACTION    # np.clip's dispatch costs more than these two
+            steps = np.minimum(np.maximum(close, 4 * self.settings.tolerance), _MAX_STEP)
         near = bound <= 0.0
         gaps = np.where(near, np.inf, bound).min(axis=1)
         hits = set()
