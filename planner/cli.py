@@ -56,6 +56,10 @@ def cmd_plan(args) -> int:
     if missing:
         print(f"gddl plan: no such file or folder: {', '.join(missing)}", file=sys.stderr)
         return 2
+    for option, target in (("--out", args.out), ("--render", args.render)):
+        if target and not Path(target).resolve().parent.is_dir():   # say so before planning
+            print(f"gddl plan: {option} {target}: no such folder {Path(target).parent}", file=sys.stderr)
+            return 2
     analysis = analyze(args.paths)
     if find_specification(analysis, args.spec) is None:
         built = build_problem(analysis, args.spec)
@@ -72,12 +76,16 @@ def cmd_plan(args) -> int:
     for note in built.notes:
         print(f"note: {note}")
     print_table(result)
-    if args.out:
-        write_json(args.out, result)
-        print(f"wrote {args.out}")
-    if args.render and result.grasps:
-        render(args.render, built, result.grasps[0])
-        print(f"rendered {args.render}")
+    try:
+        if args.out:
+            write_json(args.out, result)
+            print(f"wrote {args.out}")
+        if args.render and result.grasps:
+            render(args.render, built, result.grasps[0])
+            print(f"rendered {args.render}")
+    except OSError as err:
+        print(f"gddl plan: cannot write {err.filename or ''}: {err.strerror or err}", file=sys.stderr)
+        return 2
     return 0 if any(g.passed for g in result.grasps) else 1
 
 

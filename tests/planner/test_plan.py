@@ -121,6 +121,17 @@ def test_cli_exit_codes(tmp_path, capsys):
     assert main(["plan", *roots, "--spec", "no_such_spec"]) == 2
     assert main(["plan", str(tmp_path / "nope"), "--spec", SPRAY_SPEC]) == 2
     assert main(["plan", *roots, "--spec", SPRAY_SPEC, "--samples", "0"]) == 2
+    capsys.readouterr()
+    assert main(["plan", *roots, "--spec", SPRAY_SPEC, "--out", str(tmp_path / "no" / "r.json")]) == 2
+    assert "no such folder" in capsys.readouterr().err
+
+
+def test_cli_reports_an_unwritable_output_without_a_traceback(tmp_path, capsys):
+    roots = list(map(str, spray_workspace()))
+    out = tmp_path / "taken"
+    out.mkdir()                     # a folder where the file should go: the write fails
+    assert main(["plan", *roots, "--spec", SPRAY_SPEC, "--samples", "1", "--out", str(out)]) == 2
+    assert "cannot write" in capsys.readouterr().err
 
 
 def test_cli_exits_one_when_no_grasp_passes(tmp_path, capsys):
