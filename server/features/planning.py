@@ -112,6 +112,7 @@ async def run_plan(server, arg) -> dict:
     out, report = folder / f"{_file_name(spec.qname)}.json", folder / f"{_file_name(spec.qname)}.md"
     run = Run(spec.qname)
     server.plans[spec.qname] = run
+    _refresh_lenses(server)                 # "Planning…" while it runs
     token = str(uuid.uuid4())
     progress = _progress_supported(server)
     try:
@@ -124,6 +125,7 @@ async def run_plan(server, arg) -> dict:
             "samples": samples, "seed": seed, "out": str(out), "report": str(report)})
     finally:
         server.plans.pop(spec.qname, None)
+        _refresh_lenses(server)
     return _finish(server, spec, run, done, token if progress else None)
 
 
@@ -279,6 +281,12 @@ def _overlays(server) -> dict[str, str]:
         if doc is not None:
             out[path] = doc.source
     return out
+
+
+def _refresh_lenses(server) -> None:
+    workspace = server.client_capabilities.workspace
+    if workspace and workspace.code_lens and workspace.code_lens.refresh_support:
+        server.workspace_code_lens_refresh(None)
 
 
 def _progress_supported(server) -> bool:

@@ -32,7 +32,7 @@ def capabilities(encodings=("utf-16",)) -> lsp.ClientCapabilities:
         general=lsp.GeneralClientCapabilities(position_encodings=list(encodings)),
         workspace=lsp.WorkspaceClientCapabilities(
             did_change_watched_files=lsp.DidChangeWatchedFilesClientCapabilities(dynamic_registration=True),
-            configuration=True),
+            configuration=True, code_lens=lsp.CodeLensWorkspaceClientCapabilities(refresh_support=True)),
         window=lsp.WindowClientCapabilities(work_done_progress=True,
                                            show_document=lsp.ShowDocumentClientCapabilities(support=True)),
         text_document=lsp.TextDocumentClientCapabilities(
@@ -47,6 +47,11 @@ def capabilities(encodings=("utf-16",)) -> lsp.ClientCapabilities:
 async def start(client: LanguageClient, root: Path, encodings=("utf-16",), debounce_ms=50):
     if lsp.CLIENT_REGISTER_CAPABILITY not in client.protocol.fm.features:
         client.feature(lsp.CLIENT_REGISTER_CAPABILITY)(lambda params: None)   # as editors accept it
+        client.lens_refreshes = 0
+
+        def lens_refresh(params):
+            client.lens_refreshes += 1
+        client.feature(lsp.WORKSPACE_CODE_LENS_REFRESH)(lens_refresh)
     return await client.initialize_session(lsp.InitializeParams(
         capabilities=capabilities(encodings), root_uri=root.as_uri(),
         workspace_folders=[lsp.WorkspaceFolder(uri=root.as_uri(), name="examples")],

@@ -63,9 +63,10 @@ async def test_code_lens_on_every_specification(client, workspace_dir):
 
 
 async def test_plan_reports_progress_and_writes_a_feasible_result(client, workspace_dir):
-    before = set(client.progress_reports)
+    before, refreshes = set(client.progress_reports), client.lens_refreshes
     result = await client.workspace_execute_command_async(plan_args(workspace_dir, SPEC, 12))
     assert result["status"] == "done", result
+    assert client.lens_refreshes == refreshes + 2      # "Planning…" on, and off again
     data = json.loads(Path(result["result"]).read_text())
     assert Path(result["result"]).parent == workspace_dir / ".gddl" / "results"
     assert data["schema"] == "gddl-plan/1" and any(g["passed"] for g in data["grasps"])
