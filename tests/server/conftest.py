@@ -11,7 +11,7 @@ import pytest_lsp
 from lsprotocol import types as lsp
 from pytest_lsp import ClientServerConfig, LanguageClient
 
-from tests.conftest import EXAMPLES, ROOT
+from tests.conftest import EXAMPLES
 
 SERVER = [sys.executable, "-m", "server.main", "--stdio"]
 

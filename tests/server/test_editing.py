@@ -117,3 +117,19 @@ async def test_inlay_hints_show_si_values_of_non_si_quantities(client, workspace
     assert labels_at and "0.1 m/s" in str(labels_at[0]), [(h.position, h.label) for h in hints][:5]
     si = position_of(text, "0 m.s^-1", len("0 m.s^-1"))
     assert not [h for h in hints if h.position == si], "no hint on a quantity already in SI"
+
+
+async def test_completion_of_a_strategy_task_and_of_regions_in_region_usage(client, workspace_dir):
+    proto = workspace_dir / "spray_bottle" / "prototype.gddl"
+    text = proto.read_text()
+    uri = open_doc(client, proto, text)
+    result = await complete(client, uri, text, "task: spray_task.carry", len("task: spray_task."))
+    assert {"carry", "spray"} <= {lbl.rsplit(".", 1)[-1] for lbl in labels(result)}, labels(result)[:10]
+    client.text_document_did_close(lsp.DidCloseTextDocumentParams(text_document=lsp.TextDocumentIdentifier(uri=uri)))
+    task = workspace_dir / "spray_bottle" / "task.gddl"
+    text = task.read_text()
+    uri = open_doc(client, task, text)
+    result = await complete(client, uri, text, "          BottleTriggerRegion: Required", len("          "))
+    found = set(labels(result))
+    assert {"BottleSprayConeRegion", "BottleTriggerRegion", "BottleHandleRegion"} <= found, sorted(found)[:10]
+    client.text_document_did_close(lsp.DidCloseTextDocumentParams(text_document=lsp.TextDocumentIdentifier(uri=uri)))

@@ -8,6 +8,7 @@ import pytest
 from lsprotocol import types as lsp
 
 from gddl_lang.analysis import STDLIB_PATH
+from gddl_lang.ide.tokens import TOKEN_TYPES
 
 from .conftest import open_doc, position_of, replace_all, wait_for_diagnostics
 
@@ -118,20 +119,26 @@ async def test_semantic_tokens_and_utf16_positions_after_non_ascii(client, works
     assert result is not None and "URDF robot" in result.contents.value
     assert result.range.start.character == pos.character - 2
     tokens = await client.text_document_semantic_tokens_full_async(lsp.SemanticTokensParams(text_document=doc_id(path)))
-    legend = client.capabilities and None
     data = tokens.data
     assert data and len(data) % 5 == 0
     # decode and find the token of that reference: it starts at the hover range's start
     line = col = 0
-    found = []
+    found = {}
     for i in range(0, len(data), 5):
-        dl, dc, length, _type, _mods = data[i:i + 5]
+        dl, dc, length, kind, _mods = data[i:i + 5]
         line, col = line + dl, (col + dc if dl == 0 else dc)
-        found.append((line, col, length))
-    assert (pos.line, pos.character - 2, len("spray_bottle")) in found
+        found[(line, col, length)] = TOKEN_TYPES[kind]
+    assert found.get((pos.line, pos.character - 2, len("spray_bottle"))) == "robot"
+    # frames, points, bodies and units are told apart
+    kinds_by_text = {}
+    lines = edited.splitlines()
+    for (ln, c, n), kind in found.items():
+        kinds_by_text.setdefault(lines[ln][c:c + n] if ln < len(lines) else "", set()).add(kind)
+    assert "frame" in kinds_by_text.get("bottle_handle", set()) | kinds_by_text.get("{bottle_handle}", set())
+    assert "body" in kinds_by_text.get("BottleHandleBody", set())
+    assert "unit" in kinds_by_text.get("cm", set())
     replace_all(client, uri, text, version=3)
     client.text_document_did_close(lsp.DidCloseTextDocumentParams(text_document=lsp.TextDocumentIdentifier(uri=uri)))
-    del legend
 
 
 async def test_formatting_is_canonical_and_refused_on_broken_text(client, workspace_dir):
