@@ -90,6 +90,18 @@ def stdlib() -> FileSyntax:
     return parse_file(Path(STDLIB_PATH).read_text(encoding="utf-8"), STDLIB_PATH)
 
 
+@lru_cache(maxsize=1)
+def stdlib_units() -> Mapping[str, m.Decl]:
+    """The standard library's unit declarations by symbol."""
+    return MappingProxyType({d.name: d for _, d in stdlib().decls if d.kind == "unit"})
+
+
+def unit_evaluator(analysis: "Analysis"):
+    """A UnitEvaluator over `analysis`'s resolutions (for queries after the analysis)."""
+    from .evaluate import UnitEvaluator
+    return UnitEvaluator(analysis.target, stdlib_units())
+
+
 def internal_error(where: str, path: str, err: BaseException) -> Diagnostic:
     tb = traceback.extract_tb(err.__traceback__)
     last = tb[-1] if tb else None

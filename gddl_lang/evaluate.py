@@ -57,7 +57,8 @@ class UnitEvaluator:
             return inner[0] * decl.scale, inner[1]
         return None
 
-    def quantity(self, q: m.Quantity) -> tuple[float, u.Dim] | None:
+    def factor(self, q: m.Quantity) -> tuple[float, u.Dim] | None:
+        """SI factor and dimension of the quantity's unit (`cm.s^-1`: 0.01, velocity)."""
         factor, dim = 1.0, u.DIMENSIONLESS
         for f in q.factors:
             decl = self.target(f.symbol)
@@ -66,7 +67,11 @@ class UnitEvaluator:
                 return None
             factor *= info[0] ** f.power
             dim = u.add(dim, info[1], f.power)
-        return q.value * factor, dim
+        return factor, dim
+
+    def quantity(self, q: m.Quantity) -> tuple[float, u.Dim] | None:
+        unit = self.factor(q)
+        return (q.value * unit[0], unit[1]) if unit is not None else None
 
 
 def evaluate(quantities: Iterable[m.Quantity], evaluator: UnitEvaluator,

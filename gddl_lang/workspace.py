@@ -265,8 +265,8 @@ class Workspace:
         from .analysis import guarded
         st = self.files[path]
         values, diags = {}, []
-        std_units = {d.name: d for _, d in self._std.decls if d.kind == "unit"}
-        evaluator = UnitEvaluator(lambda r: self._target(r), std_units)
+        from .analysis import stdlib_units
+        evaluator = UnitEvaluator(self._target, stdlib_units())
 
         def run() -> None:
             for _, decl in st.syntax.decls:   # every unit once: a cycle shows where it is declared

@@ -30,7 +30,7 @@ from typing import Iterable, NamedTuple
 
 from .. import model as m
 from .. import units as u
-from ..analysis import STDLIB_PATH, Analysis
+from ..analysis import STDLIB_PATH, Analysis, unit_evaluator
 from ..binder import STDLIB_NAMESPACE, FileScope, Symbol, candidates, file_scope, kind_label
 from ..evaluate import UnitEvaluator
 from ..keywords import ENUMS, TOP_LEVEL_TYPES
@@ -802,13 +802,15 @@ class _Cache:
             out = self._forms[key] = tuple(found)
         return out
 
+    @property
+    def evaluator(self) -> UnitEvaluator:
+        if self._evaluator is None:
+            self._evaluator = unit_evaluator(self.analysis)
+        return self._evaluator
+
     def unit_info(self, decl: m.Decl) -> tuple[float, tuple[int, ...]] | None:
         """(SI factor, dimension vector) of a unit declaration."""
-        if self._evaluator is None:
-            std = self.analysis.files.get(STDLIB_PATH)
-            std_units = {d.name: d for _, d in std.decls if d.kind == "unit"} if std else {}
-            self._evaluator = UnitEvaluator(self.analysis.target, std_units)
-        return self._evaluator.unit(decl)
+        return self.evaluator.unit(decl)
 
     def visible_units(self, namespace: str, fscope: FileScope) -> dict:
         """symbol -> (Symbol, SI factor, dimension, detail) of the units writable in a

@@ -6,7 +6,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .. import model as m
 from ..analysis import Analysis
 from .completion import _cache
 from .si_text import si_text
@@ -36,21 +35,9 @@ def inlay_hints(analysis: Analysis, path: str, start: int = 0, end: int | None =
         value = analysis.value(q)
         if value is None:
             continue
-        factor = _unit_factor(analysis, cache, q)
-        if factor is None or abs(factor - 1.0) <= 1e-12:
+        unit = cache.evaluator.factor(q)
+        if unit is None or abs(unit[0] - 1.0) <= 1e-12:
             continue
         out.append(Hint(q.span.end, ARROW + si_text(value)))
     out.sort(key=lambda h: h.offset)
     return out
-
-
-def _unit_factor(analysis: Analysis, cache, q: m.Quantity) -> float | None:
-    """The SI factor of the quantity's unit (1 for coherent SI units)."""
-    factor = 1.0
-    for f in q.factors:
-        decl = analysis.target(f.symbol)
-        info = cache.unit_info(decl) if decl is not None else None
-        if info is None:
-            return None
-        factor *= info[0] ** f.power
-    return factor

@@ -15,9 +15,8 @@ from typing import Callable
 
 from .. import model as m
 from .. import units as u
-from ..analysis import STDLIB_PATH, Analysis
+from ..analysis import STDLIB_PATH, Analysis, unit_evaluator
 from ..binder import kind_label
-from ..evaluate import UnitEvaluator
 from ..span import Span
 from .locate import IMPORT, QUANTITY, Named, Target, at, named_at, parent_of, symbol_of
 from .outline import element_type
@@ -92,9 +91,7 @@ def quantity_text(analysis: Analysis, q: m.Quantity) -> str:
 def unit_si(analysis: Analysis, decl: m.Decl) -> tuple[float, tuple[int, ...]] | None:
     """SI factor and dimension vector of a unit declaration (None when it does not
     evaluate, e.g. an unresolved base)."""
-    stdlib = analysis.files.get(STDLIB_PATH)
-    std_units = {d.name: d for _, d in stdlib.decls if d.kind == "unit"} if stdlib else {}
-    return UnitEvaluator(analysis.target, std_units).unit(decl)
+    return unit_evaluator(analysis).unit(decl)
 
 
 # ---- declarations -----------------------------------------------------------------------
