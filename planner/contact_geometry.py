@@ -185,3 +185,103 @@ def _positive(value: float, name: str) -> float:
     if not np.isfinite(v) or v <= 0:
         raise ValueError(f"{name} must be finite and > 0, got {value!r}")
     return v
+
+
+# ---- triangle meshes ------------------------------------------------------------------
+
+_MESH_BLOCK = 200_000     # (query, face) pairs evaluated at once: bounds the memory used
+
+
+def mesh_surface(vertices: np.ndarray, faces: np.ndarray, queries: np.ndarray) -> SurfacePoints:
+    """Closest points on a triangle mesh for (n, 3) queries, all in one frame (m).
+
+    ``vertices`` (v, 3), ``faces`` (f, 3) vertex indices, counter-clockwise seen from
+    outside.  The closest point of each face is the projection onto its plane when that
+    falls inside the triangle, else the closest point of its three edges (Ericson 2005,
+    Real-Time Collision Detection, 5.1.5).  ``inward_normals`` are the negated outward
+    normals of the nearest face; ``signed_distances`` are negative for a query behind
+    its nearest face (inside a closed mesh, away from edges)."""
+    q = _queries(queries)
+    v = np.asarray(vertices, dtype=float)
+    tri = v[np.asarray(faces)]                                        # (f, 3, 3)
+    a, b, c = tri[:, 0], tri[:, 1], tri[:, 2]
+    normal = np.cross(b - a, c - a)
+    length = np.linalg.norm(normal, axis=1)
+    keep = length > 1e-18                                             # drop degenerate faces
+    a, b, c, normal = a[keep], b[keep], c[keep], normal[keep] / length[keep, None]
+    best_d = np.full(len(q), np.inf)
+    best_p = np.zeros_like(q)
+    best_f = np.zeros(len(q), dtype=int)
+    step = max(1, _MESH_BLOCK // max(1, len(a)))
+    for s in range(0, len(q), step):
+        p = q[s:s + step, None, :]                                   # (m, 1, 3)
+        height = np.einsum("mfk,fk->mf", p - a[None], normal)
+        plane = p - height[..., None] * normal[None]
+        inside = np.ones(height.shape, dtype=bool)
+        for u, w in ((a, b), (b, c), (c, a)):
+            inside &= np.einsum("mfk,fk->mf", np.cross(w - u, plane - u[None]), normal) >= 0.0
+        closest = np.where(inside[..., None], plane, _segment_closest(p, a, b))
+        dist = np.linalg.norm(p - closest, axis=2)
+        for u, w in ((b, c), (c, a)):
+            edge = _segment_closest(p, u, w)
+            d = np.linalg.norm(p - edge, axis=2)
+            better = ~inside & (d < dist)
+            closest = np.where(better[..., None], edge, closest)
+            dist = np.where(better, d, dist)
+        k = np.argmin(dist, axis=1)
+        rows = np.arange(len(k))
+        best_d[s:s + step], best_p[s:s + step], best_f[s:s + step] = dist[rows, k], closest[rows, k], k
+    outward = normal[best_f]
+    behind = np.einsum("nk,nk->n", q - best_p, outward) < 0.0
+    return SurfacePoints(best_p, -outward, np.where(behind, -best_d, best_d))
+
+
+def _segment_closest(p: np.ndarray, u: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """(m, f, 3) closest points of the segments u[f]-w[f] to the (m, 1, 3) points."""
+    edge = w - u
+    t = np.einsum("mfk,fk->mf", p - u[None], edge) / np.maximum(np.einsum("fk,fk->f", edge, edge), 1e-30)
+    return u[None] + np.clip(t, 0.0, 1.0)[..., None] * edge[None]
+
+
+def triangle_samples(vertices: np.ndarray, faces: np.ndarray, spacing: float,
+                     max_divisions: int = 24) -> tuple[np.ndarray, np.ndarray]:
+    """Points on the faces of a mesh about ``spacing`` m apart (each face's vertices,
+    edges and a barycentric grid, at most ``max_divisions`` along an edge) and, per
+    point, the index of its face: (k, 3) and (k,)."""
+    v = np.asarray(vertices, dtype=float)
+    f = np.asarray(faces)
+    tri = v[f]
+    longest = np.linalg.norm(tri - np.roll(tri, 1, axis=1), axis=2).max(axis=1)
+    divisions = np.clip(np.ceil(longest / spacing), 1, max_divisions).astype(int)
+    points, owners = [], []
+    for n in np.unique(divisions):
+        i, j = np.meshgrid(np.arange(n + 1), np.arange(n + 1), indexing="ij")
+        mask = i + j <= n
+        weights = np.stack([i[mask], j[mask]], axis=1) / n                    # (g, 2)
+        chosen = np.nonzero(divisions == n)[0]
+        t = tri[chosen]
+        grid = (t[:, None, 0] + weights[None, :, 0:1] * (t[:, None, 1] - t[:, None, 0])
+                + weights[None, :, 1:2] * (t[:, None, 2] - t[:, None, 0]))
+        points.append(grid.reshape(-1, 3))
+        owners.append(np.repeat(chosen, len(weights)))
+    return np.concatenate(points), np.concatenate(owners)
+
+
+def on_edge(kind: str, dimensions: tuple[float, ...], pose: np.ndarray, points: np.ndarray,
+            eps: float = 1e-7) -> np.ndarray:
+    """(n,) True where a world point on the surface of a posed primitive lies (within
+    ``eps`` m) on one of its edges or vertices, where the surface normal is not
+    defined: a box's edges, a cylinder's or cone's rims, a cone's apex."""
+    t = np.asarray(pose, dtype=float)
+    local = (_queries(points) - t[:3, 3]) @ t[:3, :3]
+    if kind == "box":
+        half = 0.5 * np.asarray(dimensions, dtype=float)
+        return (np.abs(local) >= half - eps).sum(axis=1) >= 2
+    if kind in ("cylinder", "cone"):
+        r, h = dimensions[0], 0.5 * dimensions[1]
+        rho = np.hypot(local[:, 0], local[:, 1])
+        if kind == "cylinder":
+            return (rho >= r - eps) & (np.abs(local[:, 2]) >= h - eps)
+        rim = (rho >= r - eps) & (local[:, 2] <= -h + eps)
+        return rim | (local[:, 2] >= h - eps)
+    return np.zeros(len(local), dtype=bool)

@@ -17,8 +17,15 @@ unit outward normals ``a``; the origin is strictly inside iff every ``b > 0``.
 Building the hull is the planner's bottleneck (1-50 ms), so ``wrench_hull``
 builds it once and every criterion is read from the result.  Degenerate
 input (too few wrenches, rank < 6) is detected with an SVD before Qhull is
-called, rather than joggling the input with 'QJ', which would perturb the
-epsilon of valid grasps and hide degeneracy.
+called, rather than joggling the input with 'QJ' up front, which would perturb
+the epsilon of valid grasps and hide degeneracy.  Duplicate wrenches (contact
+region vertices that coincide) are merged first.  A Qhull *precision* failure
+on full-rank input is not a verdict: the hull is built again with Qhull's
+joggle ('QJ', input moved by about 1e-11 of its size), and if that fails too,
+of the input moved by a seeded relative perturbation of 1e-9; only a failure of
+all three is reported (with Qhull's message, never as "not force closure"
+silently).  So a superset of wrenches never loses force closure to a precision
+error of its own.
 """
 
 from __future__ import annotations
@@ -66,11 +73,10 @@ def wrench_hull(wrenches: np.ndarray) -> HullResult:
     reason = degeneracy_reason(w)
     if reason is not None:
         return _no_hull(reason)
-    try:
-        hull = ConvexHull(w)
-    except QhullError as error:
-        first_line = str(error).strip().splitlines()[0] if str(error).strip() else "no message"
-        return _no_hull(f"Qhull could not build the wrench hull: {first_line}")
+    w = np.unique(np.round(w, 12), axis=0)
+    hull = _robust_hull(w)
+    if isinstance(hull, str):
+        return _no_hull(f"Qhull could not build the wrench hull: {hull}")
 
     normals = hull.equations[:, :DIMENSIONS]
     offsets = -hull.equations[:, DIMENSIONS]  # Qhull: a . x + c <= 0 inside
@@ -84,6 +90,23 @@ def wrench_hull(wrenches: np.ndarray) -> HullResult:
     else:
         reason = "origin lies on the boundary of the grasp wrench space (epsilon is 0)"
     return HullResult(False, 0.0, float(hull.volume), reason, normals, offsets)
+
+
+def _robust_hull(w: np.ndarray) -> ConvexHull | str:
+    """Qhull's hull of (n, 6) full-rank wrenches, retried with joggle and then with
+    a tiny seeded perturbation on precision errors; Qhull's first message line when
+    every attempt fails."""
+    message = "no message"
+    scale = float(np.abs(w).max()) or 1.0
+    attempts = ((w, None), (w, "QJ"),
+                (w + 1e-9 * scale * np.random.default_rng(0).standard_normal(w.shape), None))
+    for points, options in attempts:
+        try:
+            return ConvexHull(points) if options is None else ConvexHull(points, qhull_options=options)
+        except QhullError as error:
+            text = str(error).strip()
+            message = text.splitlines()[0] if text else message
+    return message
 
 
 def degeneracy_reason(wrenches: np.ndarray) -> str | None:

@@ -48,6 +48,11 @@ class Contact:
         finger pushes), object base frame; normalised here.
     hand_link / object_link: URDF link names of the touching hand and object links.
     regions: names of the object's regions (GDDL declarations) that contain the point.
+    gap: distance (m) from the point to the hand link's surface (<= the contact threshold).
+    patch: index of the contact region this point stands for, within its grasp (the
+        vertices of one face or line contact share it).
+    kind: that region's kind: ``point``, ``line`` (its two ends) or ``face`` (its
+        polygon's vertices).
     """
 
     point: np.ndarray
@@ -55,6 +60,9 @@ class Contact:
     hand_link: str
     object_link: str
     regions: tuple[str, ...] = ()
+    gap: float = 0.0
+    patch: int = 0
+    kind: str = "point"
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "point", _frozen_array(self.point, (3,), "Contact.point"))
@@ -185,7 +193,8 @@ def pose_json(pose: np.ndarray) -> dict[str, Any]:
 
 def _contact_json(c: Contact) -> dict[str, Any]:
     return {"point": [float(v) for v in c.point], "normal": [float(v) for v in c.normal],
-            "hand_link": c.hand_link, "object_link": c.object_link, "regions": list(c.regions)}
+            "hand_link": c.hand_link, "object_link": c.object_link, "regions": list(c.regions),
+            "gap": float(c.gap), "patch": int(c.patch), "kind": c.kind}
 
 
 def _criterion_json(c: CriterionResult) -> dict[str, Any]:
@@ -224,7 +233,9 @@ def from_json(data: dict[str, Any]) -> PlanResult:
                         joints={k: _unnum(v) for k, v in g["joints"].items()}, choice=g["choice"],
                         contacts=tuple(Contact(point=c["point"], normal=c["normal"],
                                                hand_link=c["hand_link"], object_link=c["object_link"],
-                                               regions=tuple(c["regions"])) for c in g["contacts"]),
+                                               regions=tuple(c["regions"]), gap=float(c.get("gap", 0.0)),
+                                               patch=int(c.get("patch", 0)), kind=c.get("kind", "point"))
+                                       for c in g["contacts"]),
                         criteria=tuple(CriterionResult(task=c["task"], criterion=c["criterion"],
                                                        value=_unnum(c["value"]),
                                                        threshold=_unnum(c["threshold"]),

@@ -19,16 +19,9 @@ For one feasible choice and one sampled ``ApproachPose``:
    were centred between them (the gripper problem of thesis 6.1).  Digits that
    share no joint close independently; hand links of different digits do not
    collide with each other.
-3. **Contacts.**  At the final configuration every hand collision element within
-   ``contact_threshold`` of an object link is in contact.  Where the element's
-   surface runs along the object within the threshold for more than
-   ``PATCH_EXTENT`` (a phalanx along a handle, a jaw on a flat side: line and face
-   contacts), the two ends of that patch are contacts, so that two parallel jaws can
-   hold an object in force closure; otherwise FCL's nearest point is.  Contact points
-   and inward normals are recomputed on the object's exact primitive surface with
-   ``planner.contact_geometry`` (also at edges); for meshes they are FCL's nearest
-   point and the hand-to-object direction (or the nearest face's normal).  Each
-   contact lists the regions that contain it.
+3. **Contacts.**  At the final configuration, the contacts of every hand element
+   within ``contact_threshold`` of an object element, as contact regions
+   (``planner.contacts``).
 
 Collision checking is conservative advancement: every moving collision element has a
 bound on how far its points move per unit of the motion parameter (from its
@@ -39,7 +32,10 @@ FCL only where a bound is not positive.  An unproven step moves no point further
 than ``TUNNEL_FRACTION`` of the thinnest hand and nearby object element together,
 so nothing passes through anything between two checks (an element may graze an edge
 by less than half a step).  The first contact is bracketed and refined by bisection
-until the touching element moves less than ``tolerance`` across the bracket.
+until the touching element moves less than ``tolerance`` across the bracket, or
+until its exact (FCL) clearance is within ``tolerance``: a stop is final only when the
+real clearance says so, never on a lower bound, so a link that stops touches (its
+clearance is at most ``tolerance`` <= ``contact_threshold``) and nothing penetrates.
 
 FCL conventions relied on (pinned by tests/planner/test_simulate.py): distances of
 separated primitives are accurate (GJK, about 1e-5 m on curved shapes); 0.0 means
@@ -53,7 +49,6 @@ Units: metres, radians; poses (4, 4) in the object's base frame.
 from __future__ import annotations
 
 import itertools
-import math
 import time
 from dataclasses import dataclass, field
 from typing import Callable, Mapping
@@ -61,19 +56,17 @@ from typing import Callable, Mapping
 import numpy as np
 
 from planner import collision as col
-from planner import contact_geometry as cg
+from planner.contacts import ContactFinder
 from planner.kinematics import joint_values, link_poses, subtree_links, update_poses
-from planner.problem import ChoiceModel, Part, PlacedPart, Problem, Region
+from planner.obstacles import Obstacles, row_cover, sphere_cover, surface_samples
+from planner.problem import ChoiceModel, Part, PlacedPart, Problem
 from planner.result import Contact
 from planner.sampling import ApproachPose
 
 _EPS = 1e-12
 _MAX_STEP = 0.05           # m, the longest unproven step of any point
-SURFACE_SPACING = 0.0025   # m, grid of hand surface points for contact patches
-COVER_SPACING = 0.0075     # m, cell size of the sphere covers behind the distance bounds
-COVER_CELLS = 12           # at most this many cells along an axis
 FINE_RANGE = 0.0           # m, row-cover bounds up to this are refined with the fine cover
-PATCH_EXTENT = 0.002       # m, a patch shorter than this is one contact point
+MAX_REFINE = 200           # probes at most in one refinement (each at least halves or CA-steps)
 # An unproven step moves every point of a part less than this fraction of the part's
 # and the nearby obstacle's thinnest extents together, so it cannot pass through.
 TUNNEL_FRACTION = 0.75
@@ -92,8 +85,8 @@ class Settings:
     max_backoff: how far behind the path start the approach may back off.
     """
 
-    contact_threshold: float = 1e-3
-    tolerance: float = 5e-4
+    contact_threshold: float = 2e-4
+    tolerance: float = 1e-4
     sweep_step: float | None = None
     max_backoff: float = 0.3
 
@@ -133,219 +126,6 @@ class _Closing:
     reach: Mapping[str, np.ndarray]              # joint -> (n_parts,) displacement per unit value, m
 
 
-class Obstacles:
-    """Fixed collision elements (object parts, palm parts) in the object frame, with
-    exact point distances for primitives (a bounding sphere for meshes)."""
-
-    def __init__(self, placed: list[PlacedPart], links: list[str], is_object: list[bool]) -> None:
-        # Kept ordered by kind (boxes, cylinders and cones, the rest), so that
-        # `distances` works on one slice per kind; every index k refers to this order.
-        order = sorted(range(len(placed)), key=lambda i: _KIND_GROUP.get(placed[i].part.kind, 2))
-        placed = [placed[i] for i in order]
-        self.placed = placed
-        self.links = [links[i] for i in order]
-        self.is_object = np.array([is_object[i] for i in order], dtype=bool)
-        self._objects: list[col.CollisionObject | None] = [p.obj for p in placed]
-        self._frames = None
-        self.thickness = np.array([p.part.thickness for p in placed])
-
-    def __len__(self) -> int:
-        return len(self.placed)
-
-    def obj(self, k: int, make: Callable[[Part, np.ndarray], col.CollisionObject]) -> col.CollisionObject:
-        if self._objects[k] is None:
-            self._objects[k] = make(self.placed[k].part, self.placed[k].pose)
-        return self._objects[k]
-
-    def distances(self, points: np.ndarray) -> np.ndarray:
-        """(m, n_obstacles) distance (m) from each point to each obstacle; negative
-        inside a primitive; for a mesh, to its bounding sphere."""
-        if self._frames is None:
-            self._frames = _frames(self.placed)
-        stacked, offsets, half, kinds = self._frames
-        # local_k = (p - o_k) R_k = p R_k - o_k R_k, for every obstacle k in one product;
-        # obstacles are sorted by kind, so each kind is a slice (no copies, no masks)
-        local = (points @ stacked).reshape(points.shape[0], -1, 3)
-        local -= offsets
-        out = np.empty(local.shape[:2])
-        box, cyl, sph = kinds
-        if box.stop > box.start:
-            q = np.abs(local[:, box])
-            q -= half[box]
-            inside = q.max(axis=2)
-            np.minimum(inside, 0.0, out=inside)
-            np.maximum(q, 0.0, out=q)
-            d = np.sqrt((q * q).sum(axis=2))
-            d += inside
-            out[:, box] = d
-        if cyl.stop > cyl.start:
-            loc = local[:, cyl]
-            radial = np.hypot(loc[..., 0], loc[..., 1])
-            radial -= half[cyl, 0]
-            axial = np.abs(loc[..., 2])
-            axial -= half[cyl, 2]
-            inside = np.maximum(radial, axial)
-            np.minimum(inside, 0.0, out=inside)
-            np.maximum(radial, 0.0, out=radial)
-            np.maximum(axial, 0.0, out=axial)
-            d = np.sqrt(radial * radial + axial * axial)
-            d += inside
-            out[:, cyl] = d
-        if sph.stop > sph.start:
-            loc = local[:, sph]
-            d = np.sqrt((loc * loc).sum(axis=2))
-            d -= half[sph, 0]
-            out[:, sph] = d
-        return out
-
-
-_KIND_GROUP = {"box": 0, "cylinder": 1, "cone": 1}
-
-
-def _frames(placed: list[PlacedPart]):
-    """Obstacle frames for ``Obstacles.distances`` (the obstacles ordered by kind: boxes,
-    cylinders and cones, spheres and meshes): the rotations side by side (3, 3k), the
-    origins in their own frames (k, 3), half extents (k, 3) (box: half sides; cylinder
-    and cone: radius, radius, half length; sphere and mesh: radius) and the three
-    kinds' slices. A cone is bounded by its cylinder and a mesh by its bounding sphere
-    (lower bounds)."""
-    k = len(placed)
-    rotations, origins, half = np.zeros((k, 3, 3)), np.zeros((k, 3)), np.zeros((k, 3))
-    counts = [0, 0, 0]
-    for j, p in enumerate(placed):
-        kind, dims = p.part.kind, p.part.dimensions
-        counts[_KIND_GROUP.get(kind, 2)] += 1
-        if kind == "mesh":
-            rotations[j], origins[j], half[j] = np.eye(3), p.center, p.part.radius
-            continue
-        rotations[j], origins[j] = p.pose[:3, :3], p.pose[:3, 3]
-        if kind == "box":
-            half[j] = 0.5 * np.asarray(dims)
-        elif kind in ("cylinder", "cone"):
-            half[j] = (dims[0], dims[0], 0.5 * dims[1])
-        else:
-            half[j] = dims[0]
-    stacked = np.concatenate(list(rotations), axis=1) if k else np.zeros((3, 0))   # (3, 3k)
-    offsets = np.einsum("ki,kij->kj", origins, rotations)                            # o_k R_k
-    b, c = counts[0], counts[0] + counts[1]
-    return stacked, offsets, half, (slice(0, b), slice(b, c), slice(c, k))
-
-def point_distance(kind: str, dims: tuple[float, ...], pose: np.ndarray, points: np.ndarray,
-                   center: np.ndarray, radius: float) -> np.ndarray:
-    """(m,) distance (m) from (m, 3) points to a primitive posed at ``pose`` (FCL
-    conventions); negative inside (minus the depth, for box and sphere; a lower
-    bound for the cylinder).  Meshes: the distance to their bounding sphere."""
-    if kind == "mesh":
-        return np.linalg.norm(points - center, axis=1) - radius
-    local = (points - pose[:3, 3]) @ pose[:3, :3]
-    if kind == "sphere":
-        return np.linalg.norm(local, axis=1) - dims[0]
-    if kind == "box":
-        q = np.abs(local) - 0.5 * np.asarray(dims)
-        outside = np.linalg.norm(np.maximum(q, 0.0), axis=1)
-        return outside + np.minimum(q.max(axis=1), 0.0)
-    if kind in ("cylinder", "cone"):   # a cone is bounded by its cylinder (a lower bound)
-        radial = np.hypot(local[:, 0], local[:, 1]) - dims[0]
-        axial = np.abs(local[:, 2]) - 0.5 * dims[1]
-        outside = np.hypot(np.maximum(radial, 0.0), np.maximum(axial, 0.0))
-        return outside + np.minimum(np.maximum(radial, axial), 0.0)
-    raise ValueError(f"unknown kind {kind!r}")
-
-
-def row_cover(part: Part) -> tuple[np.ndarray, np.ndarray]:
-    """A few spheres that cover ``part`` (link frame): a row along the long axis of
-    a box or cylinder, as many as it is long over thick; else the bounding sphere."""
-    if part.kind not in ("box", "cylinder"):
-        return part.center.reshape(1, 3), np.array([part.radius])
-    if part.kind == "box":
-        dims = np.asarray(part.dimensions, dtype=float)
-        axis = int(np.argmax(dims))
-        others = np.delete(dims, axis)
-        length, rho, thin = dims[axis], 0.5 * float(np.hypot(*others)), float(others.min())
-    else:
-        r, length = part.dimensions
-        axis, rho, thin = 2, r, 2 * r
-    k = max(1, int(math.ceil(length / thin - 1e-9)))
-    delta = length / k
-    offsets = np.zeros((k, 3))
-    offsets[:, axis] = -0.5 * length + delta * (np.arange(k) + 0.5)
-    return offsets @ part.origin[:3, :3].T + part.origin[:3, 3], np.full(k, math.hypot(rho, 0.5 * delta))
-
-
-def sphere_cover(part: Part, spacing: float = COVER_SPACING,
-                 cells: int = COVER_CELLS) -> tuple[np.ndarray, np.ndarray]:
-    """Spheres that cover the surface of ``part``: centres (k, 3) in its link frame
-    and radii (k,).  A box or cylinder is cut into a grid of equal cells (about
-    ``spacing`` apart, at most ``cells`` along an axis); each cell that meets the
-    part's surface gets the sphere through its corners.  Since the point of a part
-    nearest to anything outside it lies on its surface, the distance from a sphere
-    centre less its radius bounds the part's distance from below, within about a
-    cell's half diagonal.  Spheres and meshes: their bounding sphere."""
-    if part.kind not in ("box", "cylinder"):
-        return part.center.reshape(1, 3), np.array([part.radius])
-    if part.kind == "box":
-        size = np.asarray(part.dimensions, dtype=float)
-    else:
-        r, length = part.dimensions
-        size = np.array([2 * r, 2 * r, length])
-    counts = np.clip(np.ceil(size / spacing - 1e-9), 1, cells).astype(int)
-    cell = size / counts
-    axes = [-0.5 * size[d] + cell[d] * (np.arange(counts[d]) + 0.5) for d in range(3)]
-    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
-    rho = 0.5 * float(np.linalg.norm(cell))
-    if part.kind == "box":
-        depth = (0.5 * size - np.abs(grid)).min(axis=1)          # >= 0 inside the box
-        signed = -depth
-    else:
-        radial = np.hypot(grid[:, 0], grid[:, 1]) - r
-        axial = np.abs(grid[:, 2]) - 0.5 * length
-        signed = (np.hypot(np.maximum(radial, 0), np.maximum(axial, 0))
-                  + np.minimum(np.maximum(radial, axial), 0))
-    keep = np.abs(signed) <= rho + 1e-12                          # the cell meets the surface
-    centers = grid[keep] @ part.origin[:3, :3].T + part.origin[:3, 3]
-    return centers, np.full(int(keep.sum()), rho)
-
-
-def surface_samples(part: Part, spacing: float = SURFACE_SPACING) -> np.ndarray | None:
-    """Points (m, 3) on the surface of a box, cylinder or sphere part (link frame)
-    at about ``spacing`` metres apart; None for meshes."""
-    if part.kind == "box":
-        half = 0.5 * np.asarray(part.dimensions, dtype=float)
-        out = []
-        for axis in range(3):
-            a, b = [d for d in range(3) if d != axis]
-            ua = np.linspace(-half[a], half[a], max(2, int(math.ceil(2 * half[a] / spacing)) + 1))
-            ub = np.linspace(-half[b], half[b], max(2, int(math.ceil(2 * half[b] / spacing)) + 1))
-            ga, gb = np.meshgrid(ua, ub, indexing="ij")
-            for side in (-1.0, 1.0):
-                face = np.zeros((ga.size, 3))
-                face[:, a], face[:, b], face[:, axis] = ga.ravel(), gb.ravel(), side * half[axis]
-                out.append(face)
-        local = np.concatenate(out)
-    elif part.kind == "cylinder":
-        r, length = part.dimensions
-        around = max(8, int(math.ceil(2 * math.pi * r / spacing)))
-        angles = 2 * math.pi * np.arange(around) / around
-        heights = np.linspace(-0.5 * length, 0.5 * length, max(2, int(math.ceil(length / spacing)) + 1))
-        side = np.array([(r * math.cos(t), r * math.sin(t), h) for h in heights for t in angles])
-        caps = []
-        for radius in np.linspace(0.0, r, max(2, int(math.ceil(r / spacing)) + 1))[1:]:
-            n = max(6, int(math.ceil(2 * math.pi * radius / spacing)))
-            ring = 2 * math.pi * np.arange(n) / n
-            for z in (-0.5 * length, 0.5 * length):
-                caps.append(np.column_stack([radius * np.cos(ring), radius * np.sin(ring), np.full(n, z)]))
-        local = np.concatenate([side] + caps + [np.array([[0, 0, -0.5 * length], [0, 0, 0.5 * length]])])
-    elif part.kind == "sphere":
-        r = part.dimensions[0]
-        n = max(32, int(math.ceil(4 * math.pi * r * r / spacing ** 2)))
-        k = np.arange(n) + 0.5
-        polar, azimuth = np.arccos(1 - 2 * k / n), math.pi * (1 + 5 ** 0.5) * k
-        local = r * np.column_stack([np.sin(polar) * np.cos(azimuth), np.sin(polar) * np.sin(azimuth),
-                                     np.cos(polar)])
-    else:
-        return None
-    return local @ part.origin[:3, :3].T + part.origin[:3, 3]
-
 
 class Simulator:
     """Simulates grasps of one problem; keeps per-choice setup and counters.
@@ -372,7 +152,6 @@ class Simulator:
         self.coarse_radii = [r for _, r in coarse]
         self.thickness = np.array([p.thickness for p in self.parts])
         self.surface = [surface_samples(p) for p in self.parts]
-        self._singles: dict[int, Obstacles] = {}
         self.objects = Obstacles(list(obj.parts), [p.part.link for p in obj.parts], [True] * len(obj.parts))
         step = settings.sweep_step if settings.sweep_step is not None else _MAX_STEP
         self.step = float(min(max(step, 4 * settings.tolerance), _MAX_STEP))
@@ -382,6 +161,7 @@ class Simulator:
         self.counts = {"queries": 0, "objects": 0}
         self._layouts: dict = {}      # (cover, parts) -> (row starts, radii column) for _cover_bounds
         self.timings = {"kinematics": 0.0, "collision": 0.0}
+        self._finder = ContactFinder(self)
 
     # ---- public ---------------------------------------------------------------------
 
@@ -579,13 +359,17 @@ class Simulator:
         """Close one group of joints that share links (a digit) from open to close;
         a contact stops only the joints that move the touching link."""
         t = 0.0
+        group = list(moving)
         while moving:
+            # The joints that stopped keep their values: the links below them (a distal
+            # going on after its proximal stopped) move from there, not from open.
+            base = update_poses(self.tree, base, group, fixed)
             links = frozenset().union(*(closing.moved[j] for j in moving))
             parts = [i for i, link in enumerate(self.part_links) if link in links]
             bounds = sum(abs(closing.close[j] - closing.open[j]) * closing.reach[j] for j in moving)[parts]
             names = list(moving)
 
-            def poses_at(u: float, names=names, fixed=fixed) -> dict[str, np.ndarray]:
+            def poses_at(u: float, names=names, fixed=fixed, base=base) -> dict[str, np.ndarray]:
                 q = dict(fixed)
                 for j in names:
                     q[j] = closing.open[j] + u * (closing.close[j] - closing.open[j])
@@ -685,16 +469,22 @@ class Simulator:
                 hits: frozenset[str], obstacles: Obstacles, exclude, last: np.ndarray,
                 gaps: np.ndarray) -> tuple[float, frozenset[str]]:
         """Shrink [lo (free), hi (touching)] until the touching parts move less than
-        the tolerance across it; the free end's clearances may prove a longer step
-        than halving."""
+        the tolerance across it (then their clearance at lo is at most the tolerance:
+        some point of theirs is inside the obstacle at hi), or until their exact FCL
+        clearance at lo is within the tolerance.  Steps are the larger of halving and
+        conservative advancement on the exact clearances."""
         tol = self.settings.tolerance
         links = np.array([self.part_links[i] for i in parts], dtype=object)
-        while True:
+        for _ in range(MAX_REFINE):
             hit = np.isin(links, list(hits))
             speed = float(bounds[hit].max()) if hit.any() else float(bounds.max())
-            if (hi - lo) * speed <= tol:
+            if (hi - lo) * speed <= tol or hi - lo <= 1e-15:
                 return lo, hits
-            guess = lo + float((gaps[hit] / bounds[hit]).min()) if hit.any() else lo
+            exact = self._clearances([parts[a] for a in np.nonzero(hit)[0]], poses_at(lo), obstacles,
+                                     exclude[hit] if exclude is not None else None)
+            if exact.size and float(exact.min()) <= tol:
+                return lo, frozenset(links[hit][exact <= tol])
+            guess = lo + float((exact / bounds[hit]).min()) if exact.size else lo
             mid = max(0.5 * (lo + hi), min(guess, lo + 0.9 * (hi - lo)))
             due = np.nonzero(last + gaps / bounds < mid)[0]
             if due.size == 0:
@@ -707,8 +497,27 @@ class Simulator:
                 continue
             lo = mid
             last[due], gaps[due] = mid, g
-            if hit.any() and float(gaps[hit].min()) <= tol:
-                return lo, hits
+        return lo, hits
+
+    def _clearances(self, parts: list[int], poses: Mapping[str, np.ndarray], obstacles: Obstacles,
+                    exclude: np.ndarray | None) -> np.ndarray:
+        """(n,) exact clearance (m, FCL) of each part to the obstacles; 0 where it
+        collides.  Obstacles are visited nearest bound first and skipped once their
+        lower bound exceeds the best distance found."""
+        if not parts:
+            return np.zeros(0)
+        bound = self.lower_bounds(parts, poses, obstacles)
+        if exclude is not None:
+            bound = np.where(exclude, np.inf, bound)
+        out = np.full(len(parts), np.inf)
+        for a, i in enumerate(parts):
+            obj = self.make_object(self.parts[i], poses[self.part_links[i]] @ self.parts[i].origin)
+            for k in np.argsort(bound[a]):
+                if bound[a, k] >= out[a]:
+                    break
+                d = self._distance(obj, obstacles.obj(int(k), self.make_object))
+                out[a] = min(out[a], 0.0 if d is None else d)
+        return out
 
     def _distance(self, a: col.CollisionObject, b: col.CollisionObject) -> float | None:
         """FCL clearance of a and b (m), None when they collide.  FCL's distance can
@@ -789,146 +598,8 @@ class Simulator:
     # ---- contacts -------------------------------------------------------------------
 
     def _contacts(self, poses: Mapping[str, np.ndarray]) -> tuple[tuple[Contact, ...], set[str]]:
-        """Contacts of every hand link within the threshold of an object part, and
-        the hand links that penetrate the object."""
+        """Contacts of every hand element within the threshold (``planner.contacts``)."""
         t0 = time.perf_counter()
-        threshold = self.settings.contact_threshold
-        out, penetrating = [], set()
-        sphere = self.lower_bounds(list(range(len(self.parts))), poses, self.objects)
-        for i in np.nonzero((sphere <= threshold).any(axis=1))[0]:
-            part = self.parts[i]
-            pose = poses[part.link] @ part.origin
-            obj = self.make_object(part, pose)
-            for k in np.nonzero(sphere[i] <= threshold)[0]:
-                placed = self.objects.placed[k]
-                self.counts["queries"] += 1
-                near = col.nearest_points(obj, placed.obj)
-                if near.distance > threshold:
-                    continue
-                if near.point_a is None and self._penetrates(int(i), poses[part.link], obj, int(k)):
-                    penetrating.add(part.link)
-                    contact = self._penetration_contact(obj, placed, part.link)
-                    out.extend([contact] if contact is not None else [])
-                    continue
-                hand_points = self._patch(i, poses[part.link], int(k), near.point_a)
-                if hand_points is None:
-                    continue
-                out.extend(self._surface_contacts(placed, hand_points, near.point_b, part.link))
+        out = self._finder.contacts(poses)
         self.timings["collision"] += time.perf_counter() - t0
-        return tuple(out), penetrating
-
-    def _penetrates(self, i: int, link_pose: np.ndarray, obj: col.CollisionObject, k: int) -> bool:
-        """Whether hand part ``i`` (FCL object ``obj``), found at distance 0 from
-        object part ``k``, is inside it by more than the tolerance.  FCL reports
-        touching primitives as colliding, with depths of 1e-6 m or, for parallel
-        box faces, with no directed contact at all; those count as touching (then
-        the part's surface samples decide).  A mesh on either side: any collision."""
-        placed = self.objects.placed[k]
-        self.counts["queries"] += 1
-        if not col.collide(obj, placed.obj):
-            return False
-        c = col.penetrating_contacts(obj, placed.obj, max_contacts=8)
-        if not c.exact or self.surface[i] is None:
-            return True
-        if len(c.depths):
-            return float(c.depths.max()) > self.settings.tolerance
-        points = self.surface[i] @ link_pose[:3, :3].T + link_pose[:3, 3]
-        return float(self._single(k).distances(points)[:, 0].min()) < -self.settings.tolerance
-
-    def _patch(self, i: int, link_pose: np.ndarray, k: int, nearest: np.ndarray | None) -> np.ndarray | None:
-        """Hand points (m, 3) standing for the contact of hand part ``i`` with object
-        part ``k``: the ends of the patch of the part's surface within the contact
-        threshold (a line or face contact, longer than ``PATCH_EXTENT``), else FCL's
-        nearest point on the hand (or, when FCL gave none, the closest surface
-        sample).  With a mesh on either side: FCL's nearest point.  None when no
-        point is within the threshold after all."""
-        if self.objects.placed[k].part.kind == "mesh" or self.surface[i] is None:
-            return None if nearest is None else np.asarray([nearest])
-        points = self.surface[i] @ link_pose[:3, :3].T + link_pose[:3, 3]
-        d = self._single(k).distances(points)[:, 0]
-        patch = points[d <= self.settings.contact_threshold]
-        single = np.asarray([nearest]) if nearest is not None else (
-            points[[int(np.argmin(d))]] if float(d.min()) <= self.settings.contact_threshold + SURFACE_SPACING
-            else None)
-        if len(patch) < 2:
-            return single
-        centred = patch - patch.mean(axis=0)
-        axis = np.linalg.svd(centred, full_matrices=False)[2][0]
-        along = centred @ axis
-        ends = patch[[int(np.argmin(along)), int(np.argmax(along))]]
-        extent = float(np.linalg.norm(ends[1] - ends[0]))
-        if extent < PATCH_EXTENT:
-            return single if single is not None else ends[:1]
-        # Pull the ends in by up to the threshold: the band within the threshold
-        # overhangs the object's edges, where the nearest surface point is an edge.
-        inset = min(self.settings.contact_threshold, 0.25 * extent)
-        return ends + np.outer([inset, -inset], (ends[1] - ends[0]) / extent)
-
-    def _single(self, k: int) -> Obstacles:
-        if k not in self._singles:
-            self._singles[k] = Obstacles([self.objects.placed[k]], [self.objects.links[k]], [True])
-        return self._singles[k]
-
-    def _surface_contacts(self, placed: PlacedPart, hand_points: np.ndarray, object_point: np.ndarray,
-                          hand_link: str) -> list[Contact]:
-        """Contacts at the object surface points closest to ``hand_points`` (m, 3),
-        with the inward surface normals there."""
-        part = placed.part
-        if part.kind == "mesh":
-            point = np.asarray(object_point if object_point is not None else hand_points[0], dtype=float)
-            direction = point - hand_points[0]
-            normal = direction if np.linalg.norm(direction) > 1e-6 else -_mesh_normal(placed, point)
-            return [Contact(point, normal, hand_link, part.link, self._regions_of(point, part.link))]
-        s = cg.primitive_surface(part.kind, part.dimensions, placed.pose, np.asarray(hand_points))
-        return [Contact(p, n, hand_link, part.link, self._regions_of(p, part.link))
-                for p, n in zip(s.points, s.inward_normals)]
-
-    def _penetration_contact(self, obj: col.CollisionObject, placed: PlacedPart,
-                             hand_link: str) -> Contact | None:
-        c = col.penetrating_contacts(obj, placed.obj, max_contacts=8)
-        if len(c.points) == 0:
-            return None
-        point = c.points.mean(axis=0)
-        if placed.part.kind == "mesh":
-            normal = c.normals[0]
-            return Contact(point, normal, hand_link, placed.part.link, self._regions_of(point, placed.part.link))
-        return self._surface_contacts(placed, np.asarray([point]), point, hand_link)[0]
-
-    def _regions_of(self, point: np.ndarray, link: str) -> tuple[str, ...]:
-        return regions_containing(self.problem.object.regions, point, link, self.settings.contact_threshold)
-
-
-def regions_containing(regions: tuple[Region, ...], point: np.ndarray, link: str,
-                       tolerance: float) -> tuple[str, ...]:
-    """Names of the regions that contain ``point`` (object frame) on object ``link``:
-    a real region by its link, a marker region by its link and shape, a virtual
-    link by its shape (within ``tolerance`` m of the shape)."""
-    out = []
-    query = np.asarray([point], dtype=float)
-    for r in regions:
-        if r.kind == "RealRegion":
-            if r.link == link:
-                out.append(r.name)
-            continue
-        if (r.kind == "MarkerRegion" and r.link != link) or r.placed is None:
-            continue
-        # exact for box, cylinder and sphere; for a cone its bounding cylinder first
-        d = point_distance(r.shape, r.dimensions, r.placed.pose, query, r.placed.center, 0.0)[0]
-        if r.shape == "cone" and d <= tolerance:
-            d = cg.primitive_surface("cone", r.dimensions, r.placed.pose, query).signed_distances[0]
-        if d <= tolerance:
-            out.append(r.name)
-    return tuple(out)
-
-
-def _mesh_normal(placed: PlacedPart, point: np.ndarray) -> np.ndarray:
-    """Outward normal (3,) of the mesh face nearest to ``point`` (object frame)."""
-    part = placed.part
-    link_pose = placed.pose @ np.linalg.inv(part.origin)
-    v = part.vertices @ link_pose[:3, :3].T + link_pose[:3, 3]
-    tri = v[part.faces]                                    # (k, 3, 3)
-    centroid = tri.mean(axis=1)
-    k = int(np.argmin(np.linalg.norm(centroid - point, axis=1)))
-    n = np.cross(tri[k, 1] - tri[k, 0], tri[k, 2] - tri[k, 0])
-    length = np.linalg.norm(n)
-    return n / length if length > 0 else np.array([0.0, 0.0, 1.0])
+        return out

@@ -8,6 +8,20 @@ space of Ferrari & Canny (1992) is the convex hull of the wrenches
 ``(f_k, torque_scale * (p - c) x f_k)`` of all contacts (see
 ``planner.quality``).
 
+Contact models (``contact_wrenches``, one per contact):
+
+* ``frictionless``: the normal force alone, one wrench ``(n, s (p - c) x n)``.
+  Also any contact with mu = 0.
+* ``point`` (point contact with friction, the default; Mason & Salisbury 1985): the
+  pyramid above, ``edges`` wrenches.
+* ``soft`` (soft finger; Murray, Li & Sastry 1994, ch. 5): friction also resists a
+  moment about the normal, up to ``torsion * f_n`` (``torsion`` in metres).  We use the
+  elliptic limit surface of Ciocarlie, Lackner & Allen (2007, the soft-finger model of
+  GraspIt!), ``(|f_t| / mu)^2 + (tau_n / torsion)^2 <= f_n^2``, linearised from inside by
+  the hull of the tangential ring (``edges`` wrenches, no moment) and the two poles
+  (pure normal force with moment ``+-torsion f_n``): ``edges + 2`` wrenches, an inner
+  approximation, so a verdict is never more optimistic than the model.
+
 Units: points and centre in metres, forces in units of the contact normal
 force (dimensionless), torques in metres times that unit, multiplied by
 ``torque_scale`` (1/m; callers pass 1 / object max radius so that force and
@@ -81,6 +95,55 @@ def friction_cone_wrenches(
     forces = n[:, None, :] + mu_arr[:, None, None] * rim
     torques = torque_scale * np.cross((p - c)[:, None, :], forces)
     return np.concatenate([forces, torques], axis=2).reshape(-1, 6)
+
+
+CONTACT_MODELS = ("frictionless", "point", "soft")
+
+
+def contact_wrenches(
+    points: np.ndarray,
+    normals: np.ndarray,
+    mu: float | np.ndarray,
+    model: str = "point",
+    edges: int = 8,
+    center: Sequence[float] | np.ndarray = (0.0, 0.0, 0.0),
+    torque_scale: float = 1.0,
+    torsion: float | np.ndarray = 0.0,
+) -> np.ndarray:
+    """Primitive wrenches of n contacts under one contact ``model`` (module docstring).
+
+    ``points``, ``normals`` (n, 3) as in ``friction_cone_wrenches``; ``mu`` >= 0
+    (a contact with mu = 0 is frictionless whatever the model); ``torsion`` (m, scalar or
+    (n,)) the soft finger's torsional coefficient, ignored by other models.
+    Returns (k, 6) wrenches, contact by contact."""
+    if model not in CONTACT_MODELS:
+        raise ValueError(f"model must be one of {CONTACT_MODELS}, got {model!r}")
+    p = _as_vectors(points, "points")
+    n = _unit_rows(_as_vectors(normals, "normals"), "normals")
+    mu_arr = np.asarray(mu, dtype=float)
+    mu_arr = np.full(p.shape[0], float(mu_arr)) if mu_arr.ndim == 0 else mu_arr
+    if mu_arr.shape != (p.shape[0],) or not np.all(np.isfinite(mu_arr)) or np.any(mu_arr < 0):
+        raise ValueError("mu must be finite and >= 0, a scalar or one per contact")
+    c = np.asarray(center, dtype=float)
+    if p.shape[0] == 0:
+        return np.zeros((0, 6))
+    smooth = (mu_arr == 0) | (model == "frictionless")
+    out = []
+    if smooth.any():   # the normal force alone
+        ps, ns = p[smooth], n[smooth]
+        out.append(np.concatenate([ns, torque_scale * np.cross(ps - c, ns)], axis=1))
+    rough = ~smooth
+    if rough.any():
+        out.append(friction_cone_wrenches(p[rough], n[rough], mu_arr[rough], edges, c, torque_scale))
+        if model == "soft":
+            tau = np.broadcast_to(np.asarray(torsion, dtype=float), (p.shape[0],))[rough]
+            if not np.all(np.isfinite(tau)) or np.any(tau < 0):
+                raise ValueError("torsion must be finite and >= 0")
+            pr, nr = p[rough], n[rough]
+            lever = np.cross(pr - c, nr)
+            for sign in (1.0, -1.0):    # the poles: normal force with a moment about the normal
+                out.append(np.concatenate([nr, torque_scale * (lever + sign * tau[:, None] * nr)], axis=1))
+    return np.concatenate(out, axis=0)
 
 
 def _as_vectors(a: np.ndarray, name: str) -> np.ndarray:

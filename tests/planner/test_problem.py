@@ -14,7 +14,7 @@ from gddl_lang.urdf import load as load_urdf
 from planner import collision as col
 from planner.problem import (DEFAULT_FRICTION, Problem, ProblemError, build_problem, find_specification,
                              link_parts, rpy_matrix, specification_errors)
-from planner.simulate import regions_containing
+from planner.contacts import regions_containing
 
 from .workspace import SPRAY_SPEC, analysis_of, spray_problem, spray_workspace
 

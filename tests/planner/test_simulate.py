@@ -11,7 +11,8 @@ from scipy.spatial.transform import Rotation
 from planner import collision as col
 from planner.problem import Part, PlacedPart
 from planner.sampling import ApproachPose
-from planner.simulate import Settings, Simulator, Obstacles, sphere_cover, surface_samples
+from planner.obstacles import Obstacles, sphere_cover, surface_samples
+from planner.simulate import Settings, Simulator
 
 from .workspace import problem_of, spray_problem, verified_wrist
 

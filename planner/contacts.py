@@ -1,0 +1,300 @@
+"""Contacts of a posed hand with the object: where the hand really touches.
+
+At the final configuration every hand collision element whose exact (FCL) distance
+to an object element is within ``contact_threshold`` is in contact with it.  The
+contact is found from the geometry of the touching region:
+
+* **Candidates**: points on the object surface within the threshold of the hand
+  element.  On a primitive object: the hand element's surface samples (about
+  ``SURFACE_SPACING`` apart; primitives analytically, meshes on their faces) projected
+  onto the object's exact surface (``planner.contact_geometry``), kept where the
+  sample is within the threshold, and the object's own surface samples near the
+  hand element, kept where the hand element is within the threshold.  On a mesh object: samples of the object faces near
+  the hand element, kept where the hand element (primitive or mesh) is within the
+  threshold.  FCL's nearest point is always the first candidate.
+* **Region**: ``planner.contact_region`` tells a point, a line or a face contact
+  from the candidates and picks the points that stand for it (the nearest point; the
+  two ends; the polygon's vertices), each with the object's inward normal there.
+
+So every reported point lies on the object surface and within the threshold of the
+hand link named in it, and ``Contact.gap`` says how far.  A hand element inside an
+object element by more than the closing tolerance is *penetrating* (the grasp fails).
+
+Units: metres; poses (4, 4) in the object frame.
+"""
+from __future__ import annotations
+
+from typing import Mapping
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from planner import collision as col
+from planner import contact_geometry as cg
+from planner.contact_region import region_vertices
+from planner.obstacles import SURFACE_SPACING, Obstacles, point_distance, surface_samples
+from planner.problem import PlacedPart, Region
+from planner.result import Contact
+
+
+MIN_GAP = 1e-6                   # m: nearest points closer than this give no direction
+EDGE_REACH = 2 * SURFACE_SPACING    # m: an edge point takes the normal of a smooth candidate this near
+
+
+class ContactFinder:
+    """Contacts of one simulator's hand elements with its object (see module doc).
+
+    ``sim`` is the ``planner.simulate.Simulator`` (its parts, surface samples,
+    obstacles, settings, FCL object cache, bounds and counters)."""
+
+    def __init__(self, sim) -> None:
+        self.sim = sim
+        self._singles: dict[int, Obstacles] = {}
+        self._meshes: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+        self._trees: dict[int, tuple[np.ndarray, cKDTree]] = {}
+
+    def contacts(self, poses: Mapping[str, np.ndarray]) -> tuple[tuple[Contact, ...], set[str]]:
+        """Contacts of every hand link within the threshold of an object part, and
+        the hand links that penetrate the object."""
+        sim = self.sim
+        threshold = sim.settings.contact_threshold
+        out: list[Contact] = []
+        penetrating: set[str] = set()
+        bounds = sim.lower_bounds(list(range(len(sim.parts))), poses, sim.objects)
+        for i in np.nonzero((bounds <= threshold).any(axis=1))[0]:
+            part = sim.parts[i]
+            link_pose = poses[part.link]
+            obj = sim.make_object(part, link_pose @ part.origin)
+            for k in np.nonzero(bounds[i] <= threshold)[0]:
+                placed = sim.objects.placed[k]
+                sim.counts["queries"] += 1
+                near = col.nearest_points(obj, placed.obj)
+                if near.distance > threshold:
+                    continue
+                if near.point_a is None and self._penetrates(int(i), link_pose, obj, int(k)):
+                    penetrating.add(part.link)
+                    continue
+                found = self._region(int(i), link_pose, int(k), near, patch=len({c.patch for c in out}))
+                out.extend(found)
+        return tuple(out), penetrating
+
+    # ---- penetration ------------------------------------------------------------------
+
+    def _penetrates(self, i: int, link_pose: np.ndarray, obj: col.CollisionObject, k: int) -> bool:
+        """Whether hand part ``i`` (FCL object ``obj``), found at distance 0 from
+        object part ``k``, is inside it by more than the tolerance.  FCL reports
+        touching primitives as colliding, with depths of 1e-6 m or, for parallel
+        box faces, with no directed contact at all; those count as touching (then
+        the part's surface samples decide).  A mesh on either side: any collision."""
+        sim = self.sim
+        placed = sim.objects.placed[k]
+        sim.counts["queries"] += 1
+        if not col.collide(obj, placed.obj):
+            return False
+        c = col.penetrating_contacts(obj, placed.obj, max_contacts=8)
+        if not c.exact or sim.surface[i] is None:
+            return True
+        if len(c.depths):
+            return float(c.depths.max()) > sim.settings.tolerance
+        points = sim.surface[i] @ link_pose[:3, :3].T + link_pose[:3, 3]
+        return float(self._single(k).distances(points)[:, 0].min()) < -sim.settings.tolerance
+
+    def _single(self, k: int) -> Obstacles:
+        if k not in self._singles:
+            objects = self.sim.objects
+            self._singles[k] = Obstacles([objects.placed[k]], [objects.links[k]], [True])
+        return self._singles[k]
+
+    # ---- regions ----------------------------------------------------------------------
+
+    def _region(self, i: int, link_pose: np.ndarray, k: int, near: col.NearestPoints,
+                patch: int) -> list[Contact]:
+        """The contacts standing for hand part ``i`` touching object part ``k``."""
+        sim = self.sim
+        placed = sim.objects.placed[k]
+        threshold = sim.settings.contact_threshold
+        if placed.part.kind == "mesh":
+            points, normals, sharp = self._mesh_candidates(i, link_pose, k, near)
+        else:
+            points, normals, sharp = self._primitive_candidates(i, link_pose, k, near)
+        if len(points) == 0:
+            return []
+        hand = self._hand_query(i, link_pose, points)
+        gaps = np.abs(hand.signed_distances)
+        if near.point_b is not None:
+            gaps[0] = min(gaps[0], near.distance)
+        keep = (gaps <= threshold) & (np.linalg.norm(normals, axis=1) > 0.5)   # no degenerate faces
+        points, normals, gaps = points[keep], normals[keep], gaps[keep]
+        approach = None           # the closest-approach direction, hand to object
+        if near.point_a is not None and near.distance > MIN_GAP:
+            approach = (near.point_b - near.point_a) / near.distance
+        elif placed.part.kind != "mesh" and sim.parts[i].kind != "mesh":   # touching: FCL's exact normal
+            touching = col.penetrating_contacts(sim.make_object(sim.parts[i], link_pose @ sim.parts[i].origin),
+                                                placed.obj, max_contacts=1)
+            approach = touching.normals[0] if len(touching.normals) else None
+        normals = _edge_normals(points, normals, sharp[keep], -hand.inward_normals[keep], approach)
+        if len(points) == 0:
+            return []
+        chosen, kind = region_vertices(points, gaps, threshold, SURFACE_SPACING)
+        link = sim.parts[i].link
+        return [Contact(points[j], normals[j], link, placed.part.link, self._regions_of(points[j], placed.part.link),
+                        gap=float(gaps[j]), patch=patch, kind=kind) for j in chosen]
+
+    def _primitive_candidates(self, i: int, link_pose: np.ndarray, k: int,
+                              near: col.NearestPoints) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Candidates on a primitive object part: FCL's nearest point, the hand
+        element's surface samples projected onto the part and the part's own surface
+        samples near the hand element (so that thin bands on either side are seen):
+        points (k, 3), the object's inward normals (k, 3), and where the object has an
+        edge (k,)."""
+        sim = self.sim
+        placed = sim.objects.placed[k]
+        part = placed.part
+        threshold = sim.settings.contact_threshold
+        samples = sim.surface[i] @ link_pose[:3, :3].T + link_pose[:3, 3]
+        # prefilters on lower bounds of the distances (exact for boxes and spheres)
+        samples = samples[np.abs(self._single(k).distances(samples)[:, 0]) <= threshold]
+        hand_part = sim.parts[i]
+        center = link_pose[:3, :3] @ hand_part.center + link_pose[:3, 3]
+        own = self._object_samples(k, center, hand_part.radius)
+        own = own[point_distance(hand_part.kind, hand_part.dimensions, link_pose @ hand_part.origin, own,
+                                 center, hand_part.radius) <= threshold]
+        first = [near.point_b] if near.point_b is not None else []
+        projected = cg.primitive_surface(part.kind, part.dimensions, placed.pose, samples).points
+        points = np.vstack(first + [projected, own])
+        if not first:                  # touching at 0: the closest candidate first
+            d = np.abs(self._hand_query(i, link_pose, points).signed_distances)
+            points = points[np.r_[int(np.argmin(d)), np.delete(np.arange(len(d)), int(np.argmin(d)))]]
+        normals = cg.primitive_surface(part.kind, part.dimensions, placed.pose, points).inward_normals
+        return points, normals, cg.on_edge(part.kind, part.dimensions, placed.pose, points)
+
+    def _object_samples(self, k: int, center: np.ndarray, radius: float) -> np.ndarray:
+        """Surface samples (m, 3) of object part ``k`` (object frame) within ``radius``
+        plus the threshold of ``center``."""
+        if k not in self._trees:
+            placed = self.sim.objects.placed[k]
+            link_pose = placed.pose @ np.linalg.inv(placed.part.origin)
+            local = surface_samples(placed.part)
+            world = local @ link_pose[:3, :3].T + link_pose[:3, 3]
+            self._trees[k] = (world, cKDTree(world))
+        world, tree = self._trees[k]
+        index = tree.query_ball_point(center, radius + self.sim.settings.contact_threshold)
+        return world[np.asarray(index, dtype=int)].reshape(-1, 3)
+
+    def _mesh_candidates(self, i: int, link_pose: np.ndarray, k: int,
+                         near: col.NearestPoints) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Candidates on a mesh object part: FCL's nearest point and samples of the
+        faces near hand part ``i``: points (k, 3), inward face normals (k, 3), and
+        (k,) True near a face's border (where the normal may be an edge's)."""
+        sim = self.sim
+        part = sim.parts[i]
+        threshold = sim.settings.contact_threshold
+        vertices, faces, centroids = self._mesh(k)
+        center = link_pose[:3, :3] @ part.center + link_pose[:3, 3]
+        radii = np.linalg.norm(vertices[faces] - centroids[:, None], axis=2).max(axis=1)
+        local_faces = faces[np.linalg.norm(centroids - center, axis=1) <= part.radius + threshold + radii]
+        if len(local_faces) == 0:
+            local_faces = faces
+        samples, owner = cg.triangle_samples(vertices, local_faces, SURFACE_SPACING)
+        inside = np.linalg.norm(samples - center, axis=1) <= part.radius + threshold
+        samples, owner = samples[inside], owner[inside]
+        tri = vertices[local_faces]
+        outward = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+        outward /= np.maximum(np.linalg.norm(outward, axis=1), 1e-30)[:, None]
+        normals = -outward[owner]
+        border = _near_border(samples, tri[owner], 0.5 * SURFACE_SPACING)
+        if near.point_b is not None:
+            first = cg.mesh_surface(vertices, local_faces, near.point_b[None])
+            samples = np.vstack([near.point_b, samples])
+            normals = np.vstack([first.inward_normals, normals])
+            border = np.r_[True, border]
+        elif len(samples):
+            d = np.abs(self._hand_query(i, link_pose, samples).signed_distances)
+            order = np.argsort(d, kind="stable")
+            samples, normals, border = samples[order], normals[order], border[order]
+        return samples, normals, border
+
+    def _hand_query(self, i: int, link_pose: np.ndarray, points: np.ndarray) -> cg.SurfacePoints:
+        """Closest points on hand part ``i``'s surface to (m, 3) object points."""
+        part = self.sim.parts[i]
+        if part.kind == "mesh":
+            world = part.vertices @ link_pose[:3, :3].T + link_pose[:3, 3]
+            return cg.mesh_surface(world, part.faces, points)
+        return cg.primitive_surface(part.kind, part.dimensions, link_pose @ part.origin, points)
+
+    def _mesh(self, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Object mesh part ``k`` in the object frame: vertices, faces, face centroids."""
+        if k not in self._meshes:
+            placed = self.sim.objects.placed[k]
+            part = placed.part
+            link_pose = placed.pose @ np.linalg.inv(part.origin)
+            v = part.vertices @ link_pose[:3, :3].T + link_pose[:3, 3]
+            self._meshes[k] = (v, part.faces, v[part.faces].mean(axis=1))
+        return self._meshes[k]
+
+    def _regions_of(self, point: np.ndarray, link: str) -> tuple[str, ...]:
+        sim = self.sim
+        return regions_containing(sim.problem.object.regions, point, link, sim.settings.contact_threshold)
+
+
+def regions_containing(regions: tuple[Region, ...], point: np.ndarray, link: str,
+                       tolerance: float) -> tuple[str, ...]:
+    """Names of the regions that contain ``point`` (object frame) on object ``link``:
+    a real region by its link, a marker region by its link and shape, a virtual
+    link by its shape (within ``tolerance`` m of the shape)."""
+    out = []
+    query = np.asarray([point], dtype=float)
+    for r in regions:
+        if r.kind == "RealRegion":
+            if r.link == link:
+                out.append(r.name)
+            continue
+        if (r.kind == "MarkerRegion" and r.link != link) or r.placed is None:
+            continue
+        # exact for box, cylinder and sphere; for a cone its bounding cylinder first
+        d = point_distance(r.shape, r.dimensions, r.placed.pose, query, r.placed.center, 0.0)[0]
+        if r.shape == "cone" and d <= tolerance:
+            d = cg.primitive_surface("cone", r.dimensions, r.placed.pose, query).signed_distances[0]
+        if d <= tolerance:
+            out.append(r.name)
+    return tuple(out)
+
+
+def _near_border(points: np.ndarray, triangles: np.ndarray, distance: float) -> np.ndarray:
+    """(m,) True where a point lies within ``distance`` m of an edge of its own
+    triangle ((m, 3, 3) vertices)."""
+    out = np.zeros(len(points), dtype=bool)
+    for a, b in ((0, 1), (1, 2), (2, 0)):
+        u, w = triangles[:, a], triangles[:, b]
+        edge = w - u
+        t = np.clip(np.einsum("mk,mk->m", points - u, edge) / np.maximum(np.einsum("mk,mk->m", edge, edge), 1e-30),
+                    0.0, 1.0)
+        out |= np.linalg.norm(points - (u + t[:, None] * edge), axis=1) <= distance
+    return out
+
+
+def _edge_normals(points: np.ndarray, normals: np.ndarray, sharp: np.ndarray,
+                  push: np.ndarray, approach: np.ndarray | None) -> np.ndarray:
+    """Contact normals (k, 3) of candidates: the object's where its surface is smooth.
+    At an object edge the normal is not the object's: there it is the direction of
+    closest approach of the two elements (``approach``, from FCL's nearest points; for
+    convex elements the common normal, whether a face, an edge or a corner of the hand
+    touches the edge); when the elements touch at zero gap, the normal of the nearest
+    smooth candidate within EDGE_REACH (the face the region lies on), else the hand's
+    push direction (``push``: from the hand's nearest point)."""
+    if not sharp.any():
+        return normals
+    out = normals.copy()
+    if approach is not None:
+        out[sharp] = approach
+        return out
+    smooth = np.nonzero(~sharp)[0]
+    for j in np.nonzero(sharp)[0]:
+        if len(smooth):
+            d = np.linalg.norm(points[smooth] - points[j], axis=1)
+            nearest = int(np.argmin(d))
+            if d[nearest] <= EDGE_REACH:
+                out[j] = normals[smooth[nearest]]
+                continue
+        out[j] = push[j]
+    return out
