@@ -22,6 +22,7 @@ BLOCKS = ("Decomposition", "Evaluation", "RegionUsage", "Example", "KinematicAnn
           "Approach")
 ENUMS = ("ForceClosure", "EpsilonQuality", "VolumeQuality", "TaskWrenchSpace", "Required",
          "Hint", "Forbidden", "MotionOriented", "ContactOriented", "Positive", "Negative",
-         "Main", "Auxiliary", "velocity", "force", "by")
+         "Main", "Auxiliary", "velocity", "force", "by", "Frictionless", "PointContactWithFriction",
+         "SoftFinger")
 BASE_DIMENSION_NAMES = ("Length", "Mass", "Time", "Current", "Temperature", "Amount",
                         "LuminousIntensity", "PlaneAngle", "SolidAngle")

@@ -266,9 +266,9 @@ class Lowerer:
         if len(materials) != 2:
             self.error("invalid-value", f"{owner} names {len(materials)} materials; a friction "
                        "coefficient is for a pair of materials", c["name_span"])
-        if coefficient is not None and float(coefficient) <= 0:
+        if coefficient is not None and float(coefficient) < 0:
             self.error("invalid-value", f"{owner} has friction coefficient {coefficient}; it must "
-                       "be positive", c["name_span"])
+                       "not be negative (0 is a frictionless contact)", c["name_span"])
         return m.FrictionDecl(**c, materials=materials,
                               coefficient=float(coefficient) if coefficient is not None else None)
 
@@ -421,7 +421,9 @@ class Lowerer:
             kinematics=self.ref(self.one(b, "kinematics", owner, ns, True), ROBOT),
             taxonomy=self.ref(self.one(b, "taxonomy", owner, ns, True), TAXONOMY),
             material=self.ref(self.one(b, "material", owner, ns), MATERIAL),
-            origin=origin, parts=tuple(parts), subconfigurations=tuple(subs))
+            origin=origin, parts=tuple(parts), subconfigurations=tuple(subs),
+            contact_model=self.one(b, "contact_model", owner, ns),
+            contact_radius=self.quantity(self.one(b, "contact_radius", owner, ns), ("length",)))
 
     def subconfiguration(self, s, parent: str) -> m.SubConfigurationDecl:
         c = self.nested(s, parent)

@@ -19,6 +19,7 @@ from gddl_lang.cli import format_text
 from planner.plan import PlanError, plan
 from planner.problem import Problem, ProblemError, build_problem, find_specification
 from planner.result import GraspResult, PlanResult, write_json
+from planner.settings import CONTACT_MODELS, Settings, make_settings
 
 TABLE_ROWS = 10
 
@@ -37,7 +38,28 @@ def register(subparsers) -> None:
     p.add_argument("--workers", type=_positive, default=1, help="worker processes (default 1)")
     p.add_argument("--out", help="write the ranked grasps as JSON (schema gddl-plan/1)")
     p.add_argument("--render", help="draw the best grasp to this PNG file")
+    add_settings_arguments(p)
     p.set_defaults(func=cmd_plan)
+
+
+def add_settings_arguments(p) -> None:
+    """The planner settings as flags (planner.settings; lengths as GDDL quantities)."""
+    d = Settings()
+    p.add_argument("--contact-threshold", metavar="LENGTH",
+                   help=f"a hand surface this close to the object touches it (default {d.contact_threshold * 1e3:g}mm)")
+    p.add_argument("--closing-tolerance", metavar="LENGTH",
+                   help=f"a closing stop is final within this clearance (default {d.tolerance * 1e3:g}mm)")
+    p.add_argument("--sweep-step", metavar="LENGTH", help="largest unproven step of any point (default: automatic)")
+    p.add_argument("--cone-edges", type=_positive, help=f"edges per friction cone (default {d.cone_edges})")
+    p.add_argument("--contact-model", choices=sorted(CONTACT_MODELS),
+                   help="contact model of hands that state none (default point)")
+
+
+def settings_from_args(args) -> Settings:
+    """Settings from the flags; ValueError with a one-line reason when a value is bad."""
+    return make_settings({"contact_threshold": args.contact_threshold, "tolerance": args.closing_tolerance,
+                          "sweep_step": args.sweep_step, "cone_edges": args.cone_edges,
+                          "contact_model": args.contact_model})
 
 
 def _positive(text: str) -> int:
@@ -60,6 +82,11 @@ def cmd_plan(args) -> int:
         if target and not Path(target).resolve().parent.is_dir():   # say so before planning
             print(f"gddl plan: {option} {target}: no such folder {Path(target).parent}", file=sys.stderr)
             return 2
+    try:
+        settings = settings_from_args(args)
+    except ValueError as err:
+        print(f"gddl plan: {err}", file=sys.stderr)
+        return 2
     analysis = analyze(args.paths)
     if find_specification(analysis, args.spec) is None:
         built = build_problem(analysis, args.spec)
@@ -70,7 +97,7 @@ def cmd_plan(args) -> int:
         return _report_error(built)
     try:
         result = plan(analysis, args.spec, samples=args.samples, seed=args.seed, workers=args.workers,
-                      problem=built)
+                      problem=built, settings=settings)
     except PlanError as error:
         return _report_error(error.error)
     for note in built.notes:
@@ -110,6 +137,15 @@ def print_table(result: PlanResult, rows: int = TABLE_ROWS) -> None:
     print(f"{result.specification}: {result.samples} samples, seed {result.seed}, "
           f"{result.candidates} candidate grasp(s), {sum(g.passed for g in result.grasps)} passing "
           f"every criterion ({result.timings.get('total', 0.0):.2f} s)")
+    st = result.settings
+    if st:
+        print(f"contacts within {st['contact_threshold'] * 1e3:g} mm, closing tolerance {st['tolerance'] * 1e3:g} mm, "
+              f"{st['cone_edges']} cone edges, {_model(result)} contacts")
+    if result.failures:
+        print("samples without a grasp: " + ", ".join(f"{kind} {n}" for kind, n in result.failure_summary().items()))
+    failed = result.criterion_summary()
+    if failed:
+        print("failed criteria: " + ", ".join(f"{name} {n}" for name, n in failed.items()))
     if not result.grasps:
         return
     print(f"{'rank':>4}  {'pass':<4}  {'score':>7}  {'epsilon':>8}  {'contacts':>8}  "
@@ -124,6 +160,10 @@ def print_table(result: PlanResult, rows: int = TABLE_ROWS) -> None:
     best = result.grasps[0]
     print(f"best: {best.choice}; contacts: "
           + ", ".join(f"{c.hand_link} on {c.object_link}" for c in best.contacts))
+
+
+def _model(result: PlanResult) -> str:
+    return result.settings.get("contact_model_used") or result.settings.get("contact_model", "point")
 
 
 def _epsilon(g: GraspResult) -> float:

@@ -29,7 +29,7 @@ difference, and among equals a larger epsilon wins.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -38,8 +38,8 @@ from planner.problem import ChoiceModel, Problem, Region, TaskModel
 from planner.quality import HullResult, hull_task_scale, wrench_hull
 from planner.result import Contact, CriterionResult
 from planner.simulate import Simulation, Simulator
-from planner.task_wrench import joint_push_ok, task_wrenches
-from planner.wrench import friction_cone_wrenches
+from planner.task_wrench import joint_push_ok, task_wrench_space
+from planner.wrench import contact_wrenches
 
 DEFAULT_EDGES = 8
 
@@ -57,23 +57,33 @@ class Evaluation:
     hull: HullResult | None = field(default=None, repr=False)
 
 
-def grasp_wrenches(problem: Problem, contacts: tuple[Contact, ...], edges: int = DEFAULT_EDGES) -> np.ndarray:
-    """(n * edges, 6) primitive contact wrenches of ``contacts`` (object frame)."""
+def grasp_wrenches(problem: Problem, contacts: tuple[Contact, ...], edges: int = DEFAULT_EDGES,
+                   model: str = "point") -> np.ndarray:
+    """Primitive contact wrenches (k, 6) of ``contacts`` (object frame) under the contact
+    ``model`` (``planner.wrench.contact_wrenches``); a soft finger's torsional
+    coefficient is (2/3) mu a for its contact radius a (uniform pressure on a disk)."""
     if not contacts:
         return np.zeros((0, 6))
     obj = problem.object
     points = np.array([c.point for c in contacts])
     normals = np.array([c.normal for c in contacts])
     mu = np.array([obj.friction.get(c.object_link, problem.mu) for c in contacts])
-    return friction_cone_wrenches(points, normals, mu, edges, center=obj.center_of_mass,
-                                  torque_scale=1.0 / obj.max_radius)
+    return contact_wrenches(points, normals, mu, model, edges, center=obj.center_of_mass,
+                            torque_scale=1.0 / obj.max_radius, torsion=(2.0 / 3.0) * mu * problem.contact_radius)
+
+
+def contact_model(problem: Problem, default: str = "point") -> str:
+    """The hand's contact model, or ``default`` when it states none."""
+    return problem.contact_model or default
 
 
 def evaluate(problem: Problem, choice: ChoiceModel, sim: Simulation, simulator: Simulator,
-             edges: int = DEFAULT_EDGES) -> Evaluation:
-    """Every criterion of every primitive task for the simulated grasp ``sim``."""
+             edges: int = DEFAULT_EDGES, model: str | None = None) -> Evaluation:
+    """Every criterion of every primitive task for the simulated grasp ``sim``;
+    ``model``: the contact model (default: the hand's, else the simulator's setting)."""
     t0 = time.perf_counter()
-    hull = wrench_hull(grasp_wrenches(problem, sim.contacts, edges))
+    model = model or contact_model(problem, simulator.settings.contact_model)
+    hull = wrench_hull(grasp_wrenches(problem, sim.contacts, edges, model))
     hull_seconds = time.perf_counter() - t0
     results: list[CriterionResult] = []
     hints = 0
@@ -112,13 +122,17 @@ def _wrench_criterion(problem: Problem, choice: ChoiceModel, task: TaskModel, cr
         if isinstance(frame, str):
             return CriterionResult(task.qname, kind, None, threshold, False, frame)
         obj = problem.object
-        tws = task_wrenches(problem.analysis, task.decl, obj.mass, obj.center_of_mass,
-                            1.0 / obj.max_radius, frame)
+        space = task_wrench_space(problem.analysis, task.decl, obj.mass, obj.center_of_mass,
+                                  1.0 / obj.max_radius, frame, frame_poses=obj.frames)
+        tws = space.wrenches
         scale = hull_task_scale(hull, tws)
         reason = hull.reason if not hull.force_closure else None
         if reason is None and scale <= 0:
             reason = "the grasp cannot resist some task wrench"
-        return _thresholded(task.qname, kind, scale, threshold, reason)
+        result = _thresholded(task.qname, kind, scale, threshold, reason)
+        if space.notes and not result.passed:
+            result = replace(result, reason=f"{result.reason} (note: {'; '.join(space.notes)})")
+        return result
     return CriterionResult(task.qname, kind, None, threshold, False, f"unknown criterion '{kind}'")
 
 
@@ -192,18 +206,30 @@ def hand_links_in(region: Region, sim: Simulation, simulator: Simulator) -> list
 
 # ---- joint activation ---------------------------------------------------------------
 
+def rigid_group(tree, joint_name: str) -> frozenset[str]:
+    """The links that ``joint_name`` moves rigidly: its child and every link fixed to
+    it (through fixed joints only; links beyond another movable joint can move on
+    their own)."""
+    group = {tree.joint(joint_name).child}
+    for j in tree.joints:
+        if j.parent in group and not j.movable:
+            group.add(j.child)
+    return frozenset(group)
+
+
 def _joint_push(problem: Problem, task: TaskModel, sim: Simulation) -> CriterionResult:
     obj = problem.object
     joint = obj.tree.joint(task.joint)
-    on_child = [c for c in sim.contacts if c.object_link == joint.child]
+    group = rigid_group(obj.tree, task.joint)
+    on_child = [c for c in sim.contacts if c.object_link in group]
     if not on_child:
         return CriterionResult(task.qname, "JointPush", 0.0, None, False,
-                               f"no contact on {joint.child}, the link that {task.joint} moves")
+                               f"no contact on {', '.join(sorted(group))}, the link(s) that {task.joint} moves")
     origin, axis = joint_axis(obj.tree, obj.link_poses, task.joint)
     reasons = []
     for c in on_child:
         ok, why = joint_push_ok(c.point, c.normal, origin, axis, task.direction,
-                                obj.friction.get(c.object_link, problem.mu))
+                                obj.friction.get(c.object_link, problem.mu), prismatic=joint.kind == "prismatic")
         if ok:
             return CriterionResult(task.qname, "JointPush", 1.0, None, True, None)
         reasons.append(f"{c.hand_link}: {why}")

@@ -23,6 +23,7 @@ from planner.problem import ProblemError, build_problem
 from planner.report import markdown_report, summary
 from planner.result import to_json
 from planner.scene import scene_json
+from planner.settings import make_settings
 
 PROGRESS_INTERVAL = 0.1    # seconds between progress events
 
@@ -42,6 +43,11 @@ def run(request: dict) -> int:
                           for d in built.diagnostics])
         return 2
     samples, seed = int(request.get("samples", 100)), int(request.get("seed", 0))
+    try:
+        settings = make_settings(request.get("settings") or {})
+    except ValueError as err:
+        emit("refused", message=f"planner settings: {err}", diagnostics=[])
+        return 2
     emit("begin", total=samples)
     last = [0.0]
 
@@ -52,7 +58,7 @@ def run(request: dict) -> int:
             emit("progress", done=done, total=total)
     try:
         result = plan(analysis, spec, samples=samples, seed=seed, workers=int(request.get("workers", 1)),
-                      progress=progress, problem=built)
+                      progress=progress, problem=built, settings=settings)
     except PlanError as err:
         emit("refused", message=str(err), diagnostics=[])
         return 2

@@ -28,16 +28,17 @@ from __future__ import annotations
 import multiprocessing
 import os
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Callable, Sequence
 
 import numpy as np
 
 from planner.criteria import DEFAULT_EDGES, evaluate
 from planner.problem import ChoiceModel, Problem, ProblemError, build_problem
-from planner.result import GraspResult, PlanResult
+from planner.result import GraspResult, PlanResult, SampleFailure
 from planner.sampling import ApproachPose, sample_approaches
-from planner.simulate import Settings, Simulator
+from planner.settings import Settings
+from planner.simulate import Simulation, Simulator
 
 Progress = Callable[[int, int], None]
 Cancel = Callable[[], bool]
@@ -71,32 +72,41 @@ class _Job:
 
 def plan(analysis, spec_name: str, samples: int = 100, seed: int = 0, workers: int = 1,
          progress: Progress | None = None, cancel: Cancel | None = None,
-         settings: Settings = Settings(), edges: int = DEFAULT_EDGES,
+         settings: Settings = Settings(), edges: int | None = None,
          problem: Problem | None = None, context: str | None = None) -> PlanResult:
     """Ranked grasps of specification ``spec_name`` (module docstring).
 
     ``problem`` may be given when already built (for ``analysis`` and ``spec_name``);
     ``context`` is a multiprocessing start method (default: the platform's).
-    Raises PlanError when the problem cannot be built, PlanCancelled on cancel."""
+    Raises PlanError when the problem cannot be built or the settings are invalid,
+    PlanCancelled on cancel."""
     start = time.perf_counter()
+    edges = settings.cone_edges if edges is None else edges
+    settings = replace(settings, cone_edges=edges)
+    if settings.problems():
+        raise PlanError(ProblemError(spec_name, "; ".join(settings.problems())))
     if problem is None:
         built = build_problem(analysis, spec_name)
         if isinstance(built, ProblemError):
             raise PlanError(built)
         problem = built
     t_problem = time.perf_counter() - start
+    used = {**settings.as_json(), "contact_model_used": problem.contact_model or settings.contact_model,
+            "contact_radius": problem.contact_radius}
     t0 = time.perf_counter()
     jobs = sample_jobs(problem, samples, seed)
     t_sampling = time.perf_counter() - t0
     totals = {"problem": t_problem, "sampling": t_sampling, "kinematics": 0.0, "collision": 0.0,
               "hull": 0.0, "simulate": 0.0, "evaluate": 0.0, "queries": 0.0, "objects": 0.0}
     graded: list[tuple[int, GraspResult]] = []
+    failures: list[SampleFailure] = []
 
     def result() -> PlanResult:
         timings = dict(totals)
         timings["total"] = time.perf_counter() - start
         return PlanResult(problem.specification, problem.hand.qname, problem.object.qname, samples, seed,
-                          len(graded), rank(graded), timings)
+                          len(graded), rank(graded), timings, used,
+                          tuple(sorted(failures, key=lambda f: f.sample)))
 
     done = 0
     if workers <= 1 or len(jobs) <= CHUNK:
@@ -105,7 +115,9 @@ def plan(analysis, spec_name: str, samples: int = 100, seed: int = 0, workers: i
             if cancel is not None and cancel():
                 raise PlanCancelled(result())
             grasp = runner.run(job)
-            if grasp is not None:
+            if isinstance(grasp, SampleFailure):
+                failures.append(grasp)
+            else:
                 graded.append((job.index, grasp))
             done += 1
             if progress is not None:
@@ -120,8 +132,9 @@ def plan(analysis, spec_name: str, samples: int = 100, seed: int = 0, workers: i
     pool = ctx.Pool(min(workers, len(chunks)), initializer=_init_worker,
                     initargs=(texts, problem.specification, settings, edges))
     try:
-        for grasps, stats, count in pool.imap_unordered(_run_chunk, chunks):
+        for grasps, failed, stats, count in pool.imap_unordered(_run_chunk, chunks):
             graded.extend(grasps)
+            failures.extend(failed)
             _add(totals, stats)
             done += count
             if progress is not None:
@@ -170,14 +183,16 @@ class _Runner:
         self.edges = edges
         self.hull = self.simulate = self.evaluate = 0.0
 
-    def run(self, job: _Job) -> GraspResult | None:
+    def run(self, job: _Job) -> GraspResult | SampleFailure:
         choice: ChoiceModel = self.problem.choices[job.choice]
         t0 = time.perf_counter()
         sim = self.simulator.simulate(choice, job.approach)
         t1 = time.perf_counter()
         self.simulate += t1 - t0
-        if not sim.ok or not sim.contacts:
-            return None
+        if not sim.ok:
+            return SampleFailure(job.index, failure_kind(sim.reason or ""), sim.reason or "no grasp")
+        if not sim.contacts:
+            return SampleFailure(job.index, "no contact", no_contact_reason(sim))
         e = evaluate(self.problem, choice, sim, self.simulator, self.edges)
         self.evaluate += time.perf_counter() - t1
         self.hull += e.hull_seconds
@@ -190,6 +205,25 @@ class _Runner:
         return {"kinematics": s.timings["kinematics"], "collision": s.timings["collision"],
                 "hull": self.hull, "simulate": self.simulate, "evaluate": self.evaluate,
                 "queries": float(s.counts["queries"]), "objects": float(s.counts["objects"])}
+
+
+def failure_kind(reason: str) -> str:
+    """The summary category of a simulation's failure reason."""
+    if "approach start is in collision" in reason:
+        return "approach blocked"
+    if "penetrate" in reason:
+        return "penetration"
+    return "other"
+
+
+def no_contact_reason(sim: Simulation) -> str:
+    """Why a simulated grasp has no contact: where the approach ended and what closed."""
+    where = (f"the approach ended {-sim.approach * 1000:.1f} mm before the placement" if sim.approach < 0
+             else "the approach reached the end of its path")
+    stopped = sorted(j for j, link in sim.stops.items() if link)
+    closing = (f"closing joints {', '.join(stopped)} stopped on the hand itself" if stopped
+               else "every closing joint reached its close value")
+    return f"no contact: {where} and {closing} without touching the object"
 
 
 def _add(totals: dict[str, float], more: dict[str, float]) -> None:
@@ -220,10 +254,12 @@ def _init_worker(texts: dict[str, str], spec_name: str, settings: Settings, edge
 def _run_chunk(jobs: list[_Job]) -> tuple[list[tuple[int, GraspResult]], dict[str, float], int]:
     runner = _WORKER
     before = runner.totals()
-    out = []
+    out, failed = [], []
     for job in jobs:
         grasp = runner.run(job)
-        if grasp is not None:
+        if isinstance(grasp, SampleFailure):
+            failed.append(grasp)
+        else:
             out.append((job.index, grasp))
     after = runner.totals()
-    return out, {k: after[k] - before[k] for k in after}, len(jobs)
+    return out, failed, {k: after[k] - before[k] for k in after}, len(jobs)

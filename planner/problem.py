@@ -44,6 +44,7 @@ from gddl_lang.diagnostics import ERROR, Diagnostic
 from planner import collision as col
 from planner.kinematics import KinematicTree, chain_joints, clip_to_limits, kinematic_tree, link_poses
 from planner.sampling import SamplerSpec, sampler_spec
+from planner.settings import CONTACT_MODELS, DEFAULT_CONTACT_RADIUS
 
 DEFAULT_FRICTION = 0.5
 
@@ -215,6 +216,8 @@ class Problem:
     choices: tuple[ChoiceModel, ...] = field(repr=False)
     mu: float = DEFAULT_FRICTION
     notes: tuple[str, ...] = ()
+    contact_model: str | None = None        # the hand's: frictionless, point or soft; None = unstated
+    contact_radius: float = DEFAULT_CONTACT_RADIUS   # m, a soft finger's contact patch radius
 
 
 @dataclass(frozen=True)
@@ -280,7 +283,13 @@ def _build(analysis, spec: m.SpecificationDecl, roots: tuple[str, ...]) -> Probl
     if not choices:
         raise _Fail(f"'{hand_decl.name}' has no feasible subconfiguration choice for '{proto.name}'")
     mu = obj.friction.get(obj.tree.root, DEFAULT_FRICTION)
-    return Problem(spec.qname, roots, analysis, obj, hand, tasks, choices, mu, tuple(notes))
+    model = {v: k for k, v in CONTACT_MODELS.items()}.get(hand_decl.contact_model or "")
+    radius = analysis.si(hand_decl.contact_radius) if hand_decl.contact_radius is not None else None
+    if model == "soft" and radius is None:
+        notes.append(f"'{hand_decl.name}' gives no contact_radius: soft-finger contacts of "
+                     f"{DEFAULT_CONTACT_RADIUS * 1000:g} mm radius assumed")
+    return Problem(spec.qname, roots, analysis, obj, hand, tasks, choices, mu, tuple(notes), model,
+                   float(radius) if radius is not None and float(radius) > 0 else DEFAULT_CONTACT_RADIUS)
 
 
 def _target(analysis, ref, cls, what: str):
@@ -567,7 +576,7 @@ def friction_coefficient(analysis, a, b) -> float | None:
         return None
     for f in analysis.decls(m.FrictionDecl):
         materials = [analysis.target(r) for r in f.materials]
-        if len(materials) == 2 and f.coefficient is not None and f.coefficient > 0:
+        if len(materials) == 2 and f.coefficient is not None and f.coefficient >= 0:
             if (materials[0] is a and materials[1] is b) or (materials[0] is b and materials[1] is a):
                 return float(f.coefficient)
     return None
@@ -679,7 +688,12 @@ def specification_errors(analysis, spec: m.SpecificationDecl) -> tuple[Diagnosti
     seen: dict[str, tuple[str, m.Decl]] = {}
     frontier = [start]
     materials = set()
-    while frontier:
+    while True:
+        if not frontier:   # every dependency seen: then the Friction pairs of its materials
+            frontier = [(p, d) for p, d in tops if isinstance(d, m.FrictionDecl) and d.qname not in seen
+                        and any(getattr(analysis.target(r), "qname", None) in materials for r in d.materials)]
+            if not frontier:
+                break
         path, decl = frontier.pop()
         if decl.qname in seen:
             continue
@@ -693,11 +707,6 @@ def specification_errors(analysis, spec: m.SpecificationDecl) -> tuple[Diagnosti
             found = top_of(target) if not isinstance(target, (m.UrdfRobot, m.UrdfLink, m.UrdfJoint)) else None
             if found is not None and found[1].qname not in seen:
                 frontier.append(found)
-        if not frontier:
-            for p, d in tops:
-                if isinstance(d, m.FrictionDecl) and d.qname not in seen and any(
-                        getattr(analysis.target(r), "qname", None) in materials for r in d.materials):
-                    frontier.append((p, d))
     spans = [(p, d.span) for p, d in seen.values()]
     files = {p for p, _ in spans}
     all_spans = [(p, d.span) for p, d in tops]

@@ -131,6 +131,16 @@ class GraspResult:
         object.__setattr__(self, "criteria", tuple(self.criteria))
 
 
+@dataclass(frozen=True)
+class SampleFailure:
+    """A sample that gave no candidate grasp: its index, the summary ``kind``
+    (``approach blocked``, ``penetration``, ``no contact``) and the full ``reason``."""
+
+    sample: int
+    kind: str
+    reason: str
+
+
 @dataclass(frozen=True, eq=False)
 class PlanResult:
     """The ranked grasps of one specification.
@@ -140,6 +150,8 @@ class PlanResult:
     candidates: candidate grasps that were simulated (poses that reached contact).
     grasps: ranked, best first.  timings: seconds per phase (``kinematics``,
         ``collision``, ``hull``, ``total``, ...).
+    settings: the planner settings used (``planner.settings.Settings.as_json``).
+    failures: the samples that gave no candidate, with their reasons.
     """
 
     specification: str
@@ -150,9 +162,29 @@ class PlanResult:
     candidates: int
     grasps: tuple[GraspResult, ...] = ()
     timings: dict[str, float] = field(default_factory=dict)
+    settings: dict[str, Any] = field(default_factory=dict)
+    failures: tuple[SampleFailure, ...] = ()
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "grasps", tuple(self.grasps))
+        object.__setattr__(self, "failures", tuple(self.failures))
+
+    def failure_summary(self) -> dict[str, int]:
+        """Samples without a candidate, counted by kind, most frequent first."""
+        counts: dict[str, int] = {}
+        for f in self.failures:
+            counts[f.kind] = counts.get(f.kind, 0) + 1
+        return dict(sorted(counts.items(), key=lambda item: (-item[1], item[0])))
+
+    def criterion_summary(self) -> dict[str, int]:
+        """Failed criteria over all candidates, counted by criterion, most frequent first."""
+        counts: dict[str, int] = {}
+        for g in self.grasps:
+            for c in g.criteria:
+                if not c.passed:
+                    key = f"{c.task.rsplit('.', 1)[-1]}.{c.criterion}"
+                    counts[key] = counts.get(key, 0) + 1
+        return dict(sorted(counts.items(), key=lambda item: (-item[1], item[0])))
         object.__setattr__(self, "timings", {str(k): float(v) for k, v in self.timings.items()})
 
 
@@ -215,6 +247,9 @@ def to_json(plan: PlanResult) -> dict[str, Any]:
     return {"schema": SCHEMA, "specification": plan.specification, "hand": plan.hand,
             "object": plan.object, "samples": int(plan.samples), "seed": int(plan.seed),
             "candidates": int(plan.candidates),
+            "settings": {k: _num(v) if isinstance(v, float) else v for k, v in plan.settings.items()},
+            "failure_summary": plan.failure_summary(),
+            "failures": [{"sample": f.sample, "kind": f.kind, "reason": f.reason} for f in plan.failures],
             "timings": {k: _num(v) for k, v in plan.timings.items()},
             "grasps": [_grasp_json(g) for g in plan.grasps]}
 
@@ -245,7 +280,10 @@ def from_json(data: dict[str, Any]) -> PlanResult:
         return PlanResult(specification=data["specification"], hand=data["hand"], object=data["object"],
                           samples=int(data["samples"]), seed=int(data["seed"]),
                           candidates=int(data["candidates"]), grasps=grasps,
-                          timings={k: _unnum(v) for k, v in data["timings"].items()})
+                          timings={k: _unnum(v) for k, v in data["timings"].items()},
+                          settings=dict(data.get("settings") or {}),
+                          failures=tuple(SampleFailure(int(f["sample"]), str(f["kind"]), str(f["reason"]))
+                                         for f in data.get("failures") or ()))
     except (KeyError, TypeError) as error:
         raise ValueError(f"malformed {SCHEMA} document: {error!r}") from error
 

@@ -62,6 +62,7 @@ from planner.obstacles import Obstacles, row_cover, sphere_cover, surface_sample
 from planner.problem import ChoiceModel, Part, PlacedPart, Problem
 from planner.result import Contact
 from planner.sampling import ApproachPose
+from planner.settings import Settings
 
 _EPS = 1e-12
 _MAX_STEP = 0.05           # m, the longest unproven step of any point
@@ -70,25 +71,6 @@ MAX_REFINE = 200           # probes at most in one refinement (each at least hal
 # An unproven step moves every point of a part less than this fraction of the part's
 # and the nearby obstacle's thinnest extents together, so it cannot pass through.
 TUNNEL_FRACTION = 0.75
-
-
-@dataclass(frozen=True)
-class Settings:
-    """Simulation settings (metres).
-
-    contact_threshold: a hand link this close to the object touches it.
-    tolerance: resolution of every contact search (max point displacement), and
-        the penetration depth below which touching elements count as touching.
-    sweep_step: largest unproven step of any point; None = ``TUNNEL_FRACTION`` of
-        the element's and the nearest obstacles' thinnest extents together (so no
-        element passes through another between two checks), at most 0.05.
-    max_backoff: how far behind the path start the approach may back off.
-    """
-
-    contact_threshold: float = 2e-4
-    tolerance: float = 1e-4
-    sweep_step: float | None = None
-    max_backoff: float = 0.3
 
 
 @dataclass(frozen=True, eq=False)

@@ -212,8 +212,12 @@ def _distinct_nonzero(rows: np.ndarray) -> np.ndarray:
 # ---- joint activation ----
 
 def joint_push_ok(point: np.ndarray, normal: np.ndarray, joint_origin: np.ndarray, joint_axis: np.ndarray,
-                  direction: int, mu: float) -> tuple[bool, str | None]:
-    """Can a contact turn a revolute joint in the stated direction?
+                  direction: int, mu: float, prismatic: bool = False) -> tuple[bool, str | None]:
+    """Can a contact move a joint in the stated direction?
+
+    A prismatic joint (``prismatic``) moves when the contact force has a positive
+    component along ``direction * axis``: the largest over the cone, per unit normal
+    force, is ``n . a + mu |a - (a . n) n|``.  A revolute joint turns by the moment:
 
     A point contact at ``point`` (m, object frame) with unit INWARD normal ``normal`` (into
     the joint's child link) can apply any force ``f = lambda (n + t)``, ``t . n = 0``,
@@ -238,6 +242,14 @@ def joint_push_ok(point: np.ndarray, normal: np.ndarray, joint_origin: np.ndarra
     if not math.isfinite(mu) or mu < 0:
         raise ValueError(f"mu must be finite and >= 0, got {mu!r}")
     n, axis = _unit(n, "normal"), _unit(axis, "joint_axis")
+    if prismatic:
+        a = direction * axis
+        best = float(a @ n + mu * np.linalg.norm(a - (a @ n) * n))
+        if best > 1e-9:
+            return True, None
+        sense = "positive" if direction > 0 else "negative"
+        return False, (f"a contact pushing inside its friction cone (mu {mu:g}) cannot slide the joint in the "
+                       f"{sense} direction: at most {best:.3g} N along it per N of normal force")
     r = p - o
     arm = float(np.linalg.norm(r - (r @ axis) * axis))
     sense = "positive" if direction > 0 else "negative"

@@ -15,6 +15,7 @@ class Settings:
     seed: int = 0
     exclude: tuple[str, ...] = DEFAULT_EXCLUDE
     show_report: bool = True      # open the Markdown report of a plan (window/showDocument)
+    planner: tuple[tuple[str, object], ...] = ()   # planner settings (planner.settings names), validated by the job
 
 
 def _int(value: Any, default: int, low: int, high: int) -> int:
@@ -38,4 +39,19 @@ def from_options(options: Any, base: Settings = Settings()) -> Settings:
         samples=_int(plan.get("samples", base.samples), base.samples, 1, 100_000),
         seed=_int(plan.get("seed", base.seed), base.seed, 0, 2**31 - 1),
         exclude=tuple(str(x) for x in exclude) if isinstance(exclude, list) else base.exclude,
-        show_report=plan["showReport"] if isinstance(plan.get("showReport"), bool) else base.show_report)
+        show_report=plan["showReport"] if isinstance(plan.get("showReport"), bool) else base.show_report,
+        planner=_planner(plan, base.planner))
+
+
+# editor setting (gddl.plan.*) -> planner setting; lengths are GDDL quantities ("0.2mm")
+_PLANNER_KEYS = {"contactThreshold": "contact_threshold", "closingTolerance": "tolerance",
+                 "sweepStep": "sweep_step", "coneEdges": "cone_edges", "contactModel": "contact_model"}
+
+
+def _planner(plan: dict, base: tuple) -> tuple[tuple[str, object], ...]:
+    out = dict(base)
+    for key, name in _PLANNER_KEYS.items():
+        value = plan.get(key)
+        if isinstance(value, (str, int)) and not isinstance(value, bool) and str(value).strip():
+            out[name] = value
+    return tuple(sorted(out.items()))

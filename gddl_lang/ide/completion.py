@@ -372,6 +372,10 @@ hand: Manipulator {
   kinematics: r
   grasp_taxonomy: tax
   material: mat
+  contact_model: Frictionless
+  contact_model: PointContactWithFriction
+  contact_model: SoftFinger
+  contact_radius: 5 mm
   description: "text"
   KinematicAnnotation {
     origin: {f}

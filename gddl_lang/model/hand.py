@@ -91,6 +91,8 @@ class ManipulatorDecl(Decl):
     origin: Ref | None                  # the hand's base frame (KinematicAnnotation origin)
     parts: tuple[HandPartDecl, ...]
     subconfigurations: tuple[SubConfigurationDecl, ...]
+    contact_model: str | None = None    # Frictionless, PointContactWithFriction or SoftFinger
+    contact_radius: Quantity | None = None   # a soft finger's contact patch radius (length)
 
     def children(self) -> tuple[Decl, ...]:
         return self.parts + self.subconfigurations

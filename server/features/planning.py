@@ -122,7 +122,8 @@ async def run_plan(server, arg) -> dict:
                 title=f"Plan grasp: {spec.name}", message=f"{samples} samples", percentage=0, cancellable=True))
         done = await _execute(server, run, token if progress else None, {
             "roots": server.roots or [str(Path(path).parent)], "overlays": _overlays(server), "spec": spec.qname,
-            "samples": samples, "seed": seed, "out": str(out), "report": str(report)})
+            "samples": samples, "seed": seed, "out": str(out), "report": str(report),
+            "settings": dict(server.settings.planner)})
     finally:
         server.plans.pop(spec.qname, None)
         _refresh_lenses(server)

@@ -88,7 +88,7 @@ def test_hand_digits_and_subconfigurations(problem):
     assert power.frame == "{grasp}"
     assert power.grasp_frame[:3, 3] == pytest.approx((-0.0096, 0, 0.1365))
     hook = {v.joint: (v.open, v.close) for v in hand.subconfigurations["hook_finger_2"].values}
-    assert hook == {"sdh_finger_22_joint": (-0.3, 0.0), "sdh_finger_23_joint": (0.0, pytest.approx(math.pi / 2))}
+    assert hook == {"sdh_finger_22_joint": (-0.3, 0.2), "sdh_finger_23_joint": (0.0, pytest.approx(math.pi / 2))}
 
 
 def test_choices_tasks_friction(problem):

@@ -123,16 +123,20 @@ def placement(choice, wrist):
 
 
 def test_verified_pose_closes_into_the_notes_contacts(simulator, choice):
-    """URDF_NOTES: thumb (0, 1.2), finger 1 (0, 1.2), finger 2 (-0.003, 1.555); the
-    proximals on the neck, finger 2's distal on the trigger's front face x = 0.05."""
+    """URDF_NOTES: at the verified wrist the proximals end 0.4 mm off the neck at 0 rad;
+    they close on past 0 until they touch (0.4 mm at a ~70 mm arm is ~0.006 rad), the
+    distals reach 1.2 rad, finger 2's distal stops on the trigger's front face x = 0.05."""
     sim = simulator.close_from(choice, verified_wrist())
     assert sim.ok, sim.reason
     q = sim.joints
-    assert (q["sdh_thumb_2_joint"], q["sdh_thumb_3_joint"]) == (pytest.approx(0.0), pytest.approx(1.2))
-    assert (q["sdh_finger_12_joint"], q["sdh_finger_13_joint"]) == (pytest.approx(0.0), pytest.approx(1.2))
-    assert q["sdh_finger_22_joint"] == pytest.approx(-0.003, abs=0.003)
+    for proximal, distal in (("sdh_thumb_2_joint", "sdh_thumb_3_joint"), ("sdh_finger_12_joint", "sdh_finger_13_joint")):
+        assert 0.0 < q[proximal] < 0.03 and sim.stops[proximal] == proximal.replace("_joint", "_link")
+        assert q[distal] == pytest.approx(1.2)
+    assert q["sdh_finger_22_joint"] == pytest.approx(0.0, abs=0.03)
     assert q["sdh_finger_23_joint"] == pytest.approx(1.555, abs=0.02)
     assert sim.stops["sdh_finger_23_joint"] == "sdh_finger_23_link"
+    threshold = simulator.settings.contact_threshold
+    assert all(0.0 <= c.gap <= threshold for c in sim.contacts)
     hook = [c for c in sim.contacts if c.hand_link == "sdh_finger_23_link"]
     assert hook and all(c.object_link == "trigger_link" for c in hook)
     for c in hook:
