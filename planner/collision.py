@@ -23,7 +23,10 @@ FCL conventions on this python-fcl (0.7.0.x), pinned by
   positions are triangle overlap points and their depths are unreliable
   (sphere-mesh depths even come out negative).
 * A mesh is a surface, not a solid: a body entirely inside a closed mesh
-  neither collides with it nor is at distance 0.
+  neither collides with it nor is at distance 0.  Here meshes are solids: when
+  FCL finds no collision, one point of the other body is tested against the mesh
+  with the generalised winding number (Jacobson et al. 2013; robust to small holes),
+  and a body inside collides (distance 0).
 
 So here: shape-mesh pairs are always queried mesh-first and the result
 reversed; mesh-sphere points are mapped to the world; pairs with a mesh are
@@ -62,6 +65,8 @@ class Geometry:
     kind: Kind
     dimensions: tuple[float, ...]
     _fcl: fcl.CollisionGeometry = field(repr=False)
+    _vertices: np.ndarray | None = field(default=None, repr=False)   # meshes: local (n, 3)
+    _faces: np.ndarray | None = field(default=None, repr=False)      # meshes: (k, 3)
 
     @property
     def is_mesh(self) -> bool:
@@ -150,7 +155,7 @@ def mesh(vertices: np.ndarray, faces: np.ndarray) -> Geometry:
     model.beginModel(f.shape[0], v.shape[0])
     model.addSubModel(v, f.astype(np.int64))
     model.endModel()
-    return Geometry("mesh", (), model)
+    return Geometry("mesh", (), model, v.copy(), f.astype(np.int64))
 
 
 def collision_object(geometry: Geometry, pose: np.ndarray | None = None) -> CollisionObject:
@@ -162,9 +167,36 @@ def collision_object(geometry: Geometry, pose: np.ndarray | None = None) -> Coll
 
 
 def collide(a: CollisionObject, b: CollisionObject) -> bool:
-    """True iff a and b touch or overlap (mesh surfaces: see module doc)."""
+    """True iff a and b touch or overlap (meshes as solids: see module doc)."""
     request = fcl.CollisionRequest()
-    return fcl.collide(a._fcl, b._fcl, request, fcl.CollisionResult()) > 0
+    if fcl.collide(a._fcl, b._fcl, request, fcl.CollisionResult()) > 0:
+        return True
+    return _contains(a, b) or _contains(b, a)
+
+
+def _contains(mesh: CollisionObject, other: CollisionObject) -> bool:
+    """Whether ``other`` (not crossing ``mesh``'s surface) lies inside the solid mesh:
+    one of its points has winding number > 1/2."""
+    g = mesh.geometry
+    if not g.is_mesh or g._vertices is None:
+        return False
+    point = (other.geometry._vertices[0] if other.geometry.is_mesh and other.geometry._vertices is not None
+             else np.zeros(3))
+    world = other.pose[:3, :3] @ point + other.pose[:3, 3]
+    local = mesh.pose[:3, :3].T @ (world - mesh.pose[:3, 3])
+    return winding_number(g._vertices, g._faces, local) > 0.5
+
+
+def winding_number(vertices: np.ndarray, faces: np.ndarray, point: np.ndarray) -> float:
+    """Generalised winding number of a closed (or nearly closed) triangle mesh at
+    ``point`` (3,): 1 inside, 0 outside (Van Oosterom & Strackee's solid angles)."""
+    tri = vertices[faces] - point                                  # (k, 3, 3)
+    a, b, c = tri[:, 0], tri[:, 1], tri[:, 2]
+    la, lb, lc = (np.linalg.norm(x, axis=1) for x in (a, b, c))
+    numerator = np.einsum("ij,ij->i", a, np.cross(b, c))
+    denominator = (la * lb * lc + np.einsum("ij,ij->i", a, b) * lc + np.einsum("ij,ij->i", b, c) * la
+                   + np.einsum("ij,ij->i", c, a) * lb)
+    return float(np.arctan2(numerator, denominator).sum() / (2.0 * math.pi))
 
 
 def distance(a: CollisionObject, b: CollisionObject) -> float:
@@ -176,7 +208,7 @@ def distance(a: CollisionObject, b: CollisionObject) -> float:
 def nearest_points(a: CollisionObject, b: CollisionObject) -> NearestPoints:
     """Distance and closest surface points of a and b in world coordinates."""
     if (a.geometry.is_mesh or b.geometry.is_mesh) and collide(a, b):
-        return _overlap()  # FCL's mesh distance is unreliable on overlap
+        return _overlap()  # FCL's mesh distance is unreliable on overlap (or one body is inside)
     swap = _is_shape_mesh(a, b)
     first, second = (b, a) if swap else (a, b)
     d, p_first, p_second = _fcl_nearest_points(first, second)

@@ -466,7 +466,9 @@ class Simulator:
                                      exclude[hit] if exclude is not None else None)
             if exact.size and float(exact.min()) <= tol:
                 return lo, frozenset(links[hit][exact <= tol])
-            guess = lo + float((exact / bounds[hit]).min()) if exact.size else lo
+            # conservative advancement to half the tolerance short of touching (a mesh at
+            # distance 0 collides in FCL)
+            guess = lo + float(((exact - 0.5 * tol) / bounds[hit]).min()) if exact.size else lo
             mid = max(0.5 * (lo + hi), min(guess, lo + 0.9 * (hi - lo)))
             due = np.nonzero(last + gaps / bounds < mid)[0]
             if due.size == 0:
