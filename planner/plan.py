@@ -170,8 +170,9 @@ def rank(graded: Sequence[tuple[int, GraspResult]]) -> tuple[GraspResult, ...]:
     """Grasps ordered best first (passed, score, sample index) with ranks 1..n."""
     ordered = sorted(graded, key=lambda item: (not item[1].passed, -item[1].score, item[0]))
     return tuple(GraspResult(rank=k + 1, score=g.score, passed=g.passed, wrist_pose=g.wrist_pose,
-                             joints=g.joints, choice=g.choice, contacts=g.contacts, criteria=g.criteria)
-                 for k, (_, g) in enumerate(ordered))
+                             joints=g.joints, choice=g.choice, contacts=g.contacts, criteria=g.criteria,
+                             sample=index)
+                 for k, (index, g) in enumerate(ordered))
 
 
 class _Runner:
@@ -198,7 +199,7 @@ class _Runner:
         self.hull += e.hull_seconds
         return GraspResult(rank=0, score=e.score, passed=e.passed, wrist_pose=sim.wrist_pose,
                            joints=dict(sim.joints), choice=choice.label, contacts=sim.contacts,
-                           criteria=e.criteria)
+                           criteria=e.criteria, sample=job.index)
 
     def totals(self) -> dict[str, float]:
         s = self.simulator

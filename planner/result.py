@@ -107,6 +107,7 @@ class GraspResult:
     joints: final value of every movable hand joint (rad or m), by URDF joint name.
     choice: the subconfiguration choice, ``template: subconf + subconf``.
     contacts, criteria: as above.
+    sample: the index of the approach sample (the same seed gives the same samples).
     """
 
     rank: int
@@ -117,6 +118,7 @@ class GraspResult:
     choice: str
     contacts: tuple[Contact, ...] = ()
     criteria: tuple[CriterionResult, ...] = ()
+    sample: int = -1          # index of the approach sample it came from (-1: unknown)
 
     def __post_init__(self) -> None:
         pose = _frozen_array(self.wrist_pose, (4, 4), "GraspResult.wrist_pose")
@@ -235,7 +237,7 @@ def _criterion_json(c: CriterionResult) -> dict[str, Any]:
 
 
 def _grasp_json(g: GraspResult) -> dict[str, Any]:
-    return {"rank": int(g.rank), "score": _num(g.score), "passed": bool(g.passed),
+    return {"rank": int(g.rank), "sample": int(g.sample), "score": _num(g.score), "passed": bool(g.passed),
             "choice": g.choice, "wrist_pose": pose_json(g.wrist_pose),
             "joints": {k: _num(v) for k, v in g.joints.items()},
             "contacts": [_contact_json(c) for c in g.contacts],
@@ -263,7 +265,8 @@ def from_json(data: dict[str, Any]) -> PlanResult:
         raise ValueError(f"not a {SCHEMA} document (schema: {found!r})")
     try:
         grasps = tuple(
-            GraspResult(rank=int(g["rank"]), score=_unnum(g["score"]), passed=bool(g["passed"]),
+            GraspResult(rank=int(g["rank"]), sample=int(g.get("sample", -1)), score=_unnum(g["score"]),
+                        passed=bool(g["passed"]),
                         wrist_pose=np.array(g["wrist_pose"]["matrix"], dtype=float),
                         joints={k: _unnum(v) for k, v in g["joints"].items()}, choice=g["choice"],
                         contacts=tuple(Contact(point=c["point"], normal=c["normal"],
