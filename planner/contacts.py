@@ -155,8 +155,9 @@ class ContactFinder:
         # prefilters on lower bounds of the distances (exact for boxes and spheres)
         samples = samples[np.abs(self._single(k).distances(samples)[:, 0]) <= threshold]
         hand_part = sim.parts[i]
+        centers = samples if near.point_a is None else np.vstack([near.point_a, samples])
+        own = self._object_samples(k, centers, threshold + 2.0 * SURFACE_SPACING)
         center = link_pose[:3, :3] @ hand_part.center + link_pose[:3, 3]
-        own = self._object_samples(k, center, hand_part.radius)
         own = own[point_distance(hand_part.kind, hand_part.dimensions, link_pose @ hand_part.origin, own,
                                  center, hand_part.radius) <= threshold]
         first = [near.point_b] if near.point_b is not None else []
@@ -168,9 +169,10 @@ class ContactFinder:
         normals = cg.primitive_surface(part.kind, part.dimensions, placed.pose, points).inward_normals
         return points, normals, cg.on_edge(part.kind, part.dimensions, placed.pose, points)
 
-    def _object_samples(self, k: int, center: np.ndarray, radius: float) -> np.ndarray:
+    def _object_samples(self, k: int, centers: np.ndarray, radius: float) -> np.ndarray:
         """Surface samples (m, 3) of object part ``k`` (object frame) within ``radius``
-        plus the threshold of ``center``."""
+        of any of the (c, 3) ``centers`` (the hand samples near the part and the
+        nearest hand point: the band within the threshold lies around them)."""
         if k not in self._trees:
             placed = self.sim.objects.placed[k]
             link_pose = placed.pose @ np.linalg.inv(placed.part.origin)
@@ -178,8 +180,11 @@ class ContactFinder:
             world = local @ link_pose[:3, :3].T + link_pose[:3, 3]
             self._trees[k] = (world, cKDTree(world))
         world, tree = self._trees[k]
-        index = tree.query_ball_point(center, radius + self.sim.settings.contact_threshold)
-        return world[np.asarray(index, dtype=int)].reshape(-1, 3)
+        if len(centers) == 0:
+            return np.zeros((0, 3))
+        near = tree.query_ball_point(centers, radius)
+        index = np.unique(np.concatenate([np.asarray(n, dtype=int) for n in near]))
+        return world[index].reshape(-1, 3)
 
     def _mesh_candidates(self, i: int, link_pose: np.ndarray, k: int,
                          near: col.NearestPoints) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -17,15 +17,16 @@ unit outward normals ``a``; the origin is strictly inside iff every ``b > 0``.
 Building the hull is the planner's bottleneck (1-50 ms), so ``wrench_hull``
 builds it once and every criterion is read from the result.  Degenerate
 input (too few wrenches, rank < 6) is detected with an SVD before Qhull is
-called, rather than joggling the input with 'QJ' up front, which would perturb
-the epsilon of valid grasps and hide degeneracy.  Duplicate wrenches (contact
-region vertices that coincide) are merged first.  A Qhull *precision* failure
-on full-rank input is not a verdict: the hull is built again with Qhull's
-joggle ('QJ', input moved by about 1e-11 of its size), and if that fails too,
-of the input moved by a seeded relative perturbation of 1e-9; only a failure of
-all three is reported (with Qhull's message, never as "not force closure"
-silently).  So a superset of wrenches never loses force closure to a precision
-error of its own.
+called, so that joggling cannot hide it.  Duplicate wrenches (contact region
+vertices that coincide) are merged first.  The hull is built with Qhull's joggle
+('QJ': the input moved by about 1e-11 of its size, so epsilon moves by as much):
+the vertices of a face contact give many nearly coplanar wrenches, on which
+Qhull's default exact merging ('Qx') is twice as slow and sometimes stops with a
+precision ("wide merge") error.  Such a failure is not a verdict: the hull is
+built again with the default options, and then of the input moved by a seeded
+relative perturbation of 1e-9; only a failure of all three is reported (with
+Qhull's message).  So a superset of wrenches never loses force closure to a
+precision error of its own.
 """
 
 from __future__ import annotations
@@ -98,7 +99,7 @@ def _robust_hull(w: np.ndarray) -> ConvexHull | str:
     every attempt fails."""
     message = "no message"
     scale = float(np.abs(w).max()) or 1.0
-    attempts = ((w, None), (w, "QJ"),
+    attempts = ((w, "QJ"), (w, None),
                 (w + 1e-9 * scale * np.random.default_rng(0).standard_normal(w.shape), None))
     for points, options in attempts:
         try:

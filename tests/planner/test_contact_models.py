@@ -88,12 +88,12 @@ def test_a_superset_of_wrenches_never_has_a_smaller_epsilon():
         p = _sphere_points(rng, int(rng.integers(3, 5)))
         coarse = friction_cone_wrenches(p, -p, 0.5, 8)
         fine = np.vstack([coarse, friction_cone_wrenches(p, -p, 0.5, 32)])
-        assert wrench_hull(fine).epsilon >= wrench_hull(coarse).epsilon - 1e-12
+        assert wrench_hull(fine).epsilon >= wrench_hull(coarse).epsilon - 1e-9   # joggle: ~1e-11
 
 
 def test_a_qhull_precision_failure_is_retried_not_a_verdict(monkeypatch):
     """Fault injection: the first Qhull call fails as on a precision error; the retry
-    (joggled) gives the same verdict and epsilon as an undisturbed build."""
+    (default options) gives the same verdict and epsilon as an undisturbed build."""
     rng = np.random.default_rng(3)
     p = _sphere_points(rng, 4)
     w = friction_cone_wrenches(p, -p, 0.6, 8)
@@ -108,7 +108,7 @@ def test_a_qhull_precision_failure_is_retried_not_a_verdict(monkeypatch):
 
     monkeypatch.setattr(quality, "ConvexHull", failing_once)
     got = wrench_hull(w)
-    assert calls[:2] == [None, "QJ"]
+    assert calls[:2] == ["QJ", None]
     assert got.force_closure == expected.force_closure
     assert got.epsilon == pytest.approx(expected.epsilon, rel=1e-6)
 

@@ -294,11 +294,25 @@ def test_wrapper_distance_is_zero_on_overlap(kind_a, kind_b):
     assert result.distance == 0.0 and result.point_a is None and "overlap" in result.reason
 
 
-def test_mesh_is_a_surface_not_a_solid():
+def test_fcl_meshes_are_surfaces_ours_are_solids():
+    """FCL alone misses a body wholly inside a closed mesh; collision.py tests it with
+    the winding number: inside collides (distance 0), outside is untouched."""
+    import fcl
     inner = col.collision_object(col.sphere(0.1))
     shell = col.collision_object(make("mesh"))
-    assert not col.collide(inner, shell)
-    assert col.distance(inner, shell) == pytest.approx(0.9, abs=MESH_TOLERANCE)
+    assert fcl.collide(inner._fcl, shell._fcl, fcl.CollisionRequest(), fcl.CollisionResult()) == 0
+    assert col.collide(inner, shell) and col.collide(shell, inner)
+    assert col.distance(inner, shell) == 0.0
+    outside = col.collision_object(col.sphere(0.1), pose(translation=(2.0, 0.0, 0.0)))
+    assert not col.collide(outside, shell) and col.distance(outside, shell) > 0.5
+    small = col.collision_object(col.mesh(*_cube(0.2)), pose(translation=(0.1, 0.0, 0.0)))
+    assert col.collide(small, shell)                # a mesh inside a mesh too
+
+
+def _cube(side: float):
+    import trimesh
+    m = trimesh.creation.box(extents=(side, side, side))
+    return np.asarray(m.vertices), np.asarray(m.faces)
 
 
 def test_primitives_are_centred_and_z_aligned_with_cone_apex_up():
