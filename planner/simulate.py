@@ -462,13 +462,16 @@ class Simulator:
             speed = float(bounds[hit].max()) if hit.any() else float(bounds.max())
             if (hi - lo) * speed <= tol or hi - lo <= 1e-15:
                 return lo, hits
-            exact = self._clearances([parts[a] for a in np.nonzero(hit)[0]], poses_at(lo), obstacles,
-                                     exclude[hit] if exclude is not None else None)
-            if exact.size and float(exact.min()) <= tol:
-                return lo, frozenset(links[hit][exact <= tol])
+            near = hit & (last == lo) & (gaps <= tol)     # a bound allows touching: FCL decides
+            if near.any():
+                exact = self._clearances([parts[a] for a in np.nonzero(near)[0]], poses_at(lo), obstacles,
+                                         exclude[near] if exclude is not None else None)
+                if float(exact.min()) <= tol:
+                    return lo, frozenset(links[near][exact <= tol])
+                gaps[near] = exact
             # conservative advancement to half the tolerance short of touching (a mesh at
-            # distance 0 collides in FCL)
-            guess = lo + float(((exact - 0.5 * tol) / bounds[hit]).min()) if exact.size else lo
+            # distance 0 collides in FCL), from the last clearances
+            guess = (float((last[hit] + (gaps[hit] - 0.5 * tol) / bounds[hit]).min()) if hit.any() else lo)
             mid = max(0.5 * (lo + hi), min(guess, lo + 0.9 * (hi - lo)))
             due = np.nonzero(last + gaps / bounds < mid)[0]
             if due.size == 0:
