@@ -18,6 +18,7 @@ from .binder import Symbol, SymbolIndex
 from .diagnostics import ERROR, Diagnostic
 from .source import FileSyntax, parse_file
 from .span import Span
+from .workspace_files import workspace_files
 
 STDLIB_PATH = str(Path(__file__).with_name("stdlib") / "units.gddl")
 T = TypeVar("T", bound=m.Decl)
@@ -74,15 +75,9 @@ class Analysis:
 
 
 def discover(roots: Sequence[str | os.PathLike]) -> list[str]:
-    """All .gddl files under the roots (files are taken as they are), sorted."""
-    found = set()
-    for root in roots:
-        p = Path(root)
-        if p.is_dir():
-            found.update(str(f.resolve()) for f in p.rglob("*.gddl") if f.is_file())
-        elif p.suffix == ".gddl" or p.is_file():
-            found.add(str(p.resolve()))
-    return sorted(found)
+    """All .gddl files under the roots that their `.gddlignore` keeps (files are taken
+    as they are), sorted (`workspace_files`)."""
+    return workspace_files(roots)
 
 
 @lru_cache(maxsize=1)

@@ -8,7 +8,6 @@ logged message and an empty answer (the server never goes down).
 from __future__ import annotations
 
 import asyncio
-import fnmatch
 import functools
 import logging
 import time
@@ -20,6 +19,7 @@ from typing import Any, Callable
 from lsprotocol import types as lsp
 from pygls.lsp.server import LanguageServer
 
+from gddl_lang import workspace_files
 from gddl_lang.analysis import STDLIB_PATH, Analysis
 from gddl_lang.source import FileSyntax
 from gddl_lang.workspace import Workspace
@@ -160,26 +160,13 @@ class GddlServer(LanguageServer):
 
     # -- the workspace -----------------------------------------------------------------------
     def excluded(self, path: str) -> bool:
-        """Whether `path` matches an `exclude` glob, relative to its workspace folder
-        with a leading "/" (`/tests/cases/a.gddl`)."""
-        rel = path
-        for root in self.roots:
-            if _inside(path, root):
-                rel = "/" + Path(path).relative_to(root).as_posix()
-                break
-        return any(fnmatch.fnmatch(rel, pattern) for pattern in self.settings.exclude)
+        """Whether `path` is left out by its workspace folder's `.gddlignore` or an
+        `exclude` glob (relative to the folder with a leading "/": `/tests/**`)."""
+        return workspace_files.excluded(path, self.roots, self.settings.exclude)
 
     def discover(self) -> list[str]:
-        found = set()
-        for root in self.roots:
-            base = Path(root)
-            if not base.is_dir():
-                continue
-            for p in base.rglob("*.gddl"):
-                rel = "/" + p.relative_to(base).as_posix()
-                if p.is_file() and not any(fnmatch.fnmatch(rel, pat) for pat in self.settings.exclude):
-                    found.add(str(p.resolve()))
-        return sorted(found)
+        """The workspace's files, as `gddl check` and the plan job see them."""
+        return workspace_files.workspace_files(self.roots, self.settings.exclude)
 
     async def load(self) -> None:
         """The first analysis of every .gddl file under the roots, off the event loop."""

@@ -47,7 +47,13 @@ def register(server) -> None:
     @server.feature(lsp.TEXT_DOCUMENT_DID_OPEN)
     def did_open(params: lsp.DidOpenTextDocumentParams) -> None:
         doc = params.text_document
-        if server.set_text(doc.uri, doc.text, doc.version) is not None and server.ready.is_set():
+        path = server.set_text(doc.uri, doc.text, doc.version)
+        if path is None:
+            return
+        # A client drops a closed document's diagnostics (Neovim's `:e!` is didClose +
+        # didOpen of the same text): publish them again even when nothing changed.
+        server.published.pop(path, None)
+        if server.ready.is_set():
             server.flush()      # an opened file is shown checked at once
 
     @server.feature(lsp.TEXT_DOCUMENT_DID_CHANGE)

@@ -65,6 +65,36 @@ async def test_urdf_change_on_disk_is_watched(client, workspace_dir):
     await wait_for_diagnostics(client, task_uri, lambda ds: not ds)
 
 
+async def test_reopening_unchanged_text_publishes_again(client, workspace_dir):
+    # Neovim's `:e!` is didClose + didOpen of the same text; the client dropped the
+    # diagnostics on close, so the server must send them again.
+    path = workspace_dir / "spray_bottle" / "prototype.gddl"
+    uri = open_doc(client, path, version=3)
+    await wait_for_diagnostics(client, uri, lambda ds: any(d.code == "hand-cannot-perform-task" for d in ds))
+    del client.diagnostics[uri]
+    client.text_document_did_close(lsp.DidCloseTextDocumentParams(text_document=lsp.TextDocumentIdentifier(uri=uri)))
+    open_doc(client, path, version=3)     # at once, as Neovim does, with the same version
+    diags = await wait_for_diagnostics(client, uri, limit=10)
+    assert [d.code for d in diags if d.code != "plan-result"] == ["hand-cannot-perform-task"]
+    client.text_document_did_close(lsp.DidCloseTextDocumentParams(text_document=lsp.TextDocumentIdentifier(uri=uri)))
+
+
+async def test_gddlignore_leaves_folders_out_of_the_workspace(workspace_dir):
+    from server.app import GddlServer
+    (workspace_dir / "cases").mkdir(exist_ok=True)
+    (workspace_dir / "cases" / "broken.gddl").write_text("broken: Object {\n")
+    (workspace_dir / ".gddlignore").write_text("# test cases\ncases/\n")
+    server = GddlServer()
+    server.roots = [str(workspace_dir)]
+    try:
+        found = {p.rsplit("/", 2)[-2] for p in server.discover()}
+        assert "cases" not in found and "spray_bottle" in found
+        assert server.excluded(str(workspace_dir / "cases" / "broken.gddl"))
+        assert not server.excluded(str(workspace_dir / "spray_bottle" / "task.gddl"))
+    finally:
+        (workspace_dir / ".gddlignore").unlink()
+        (workspace_dir / "cases" / "broken.gddl").unlink()
+
 
 async def test_excluded_and_hidden_folders_are_not_analysed(workspace_dir):
     # the server's own discovery: hidden folders and the `exclude` globs stay out

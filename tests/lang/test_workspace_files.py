@@ -1,0 +1,79 @@
+"""Which files make a workspace: `.gddlignore` and `exclude` globs, the same for the
+command line, the language server and its plan job."""
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+from gddl_lang.analysis import analyze
+from gddl_lang.workspace_files import excluded, normalize, workspace_files
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def tree(root: Path, *names: str) -> None:
+    for name in names:
+        (root / name).parent.mkdir(parents=True, exist_ok=True)
+        (root / name).write_text("p: Point\n")
+
+
+def rel(root: Path, paths) -> set[str]:
+    return {Path(p).relative_to(root.resolve()).as_posix() for p in paths}
+
+
+def test_gitignore_like_globs():
+    assert normalize("tests/") == "**/tests/**"
+    assert normalize("/tests/") == "/tests/**"
+    assert normalize("docs/cases/") == "/docs/cases/**"
+    assert normalize("*.draft.gddl") == "**/*.draft.gddl"
+    assert normalize("# comment") is None and normalize("   ") is None and normalize("!keep.gddl") is None
+
+
+def test_gddlignore_and_exclude_leave_files_out(tmp_path):
+    tree(tmp_path, "a.gddl", "sub/b.gddl", "tests/c.gddl", "deep/tests/d.gddl", "x.draft.gddl",
+         "gen/e.gddl", "node_modules/m/f.gddl", "notes.txt")
+    (tmp_path / ".gddlignore").write_text("# not ours\ntests/\n*.draft.gddl\n/gen\n")
+    assert rel(tmp_path, workspace_files([tmp_path])) == {"a.gddl", "sub/b.gddl", "node_modules/m/f.gddl"}
+    assert rel(tmp_path, workspace_files([tmp_path], ["**/node_modules/**", "/sub/*"])) == {"a.gddl"}
+    root = str(tmp_path.resolve())
+    assert excluded(f"{root}/deep/tests/d.gddl", [root]) and not excluded(f"{root}/a.gddl", [root])
+    assert excluded(f"{root}/sub/b.gddl", [root], ["/sub/**"])
+    assert not excluded("/elsewhere/a.gddl", [root])
+
+
+def test_a_file_given_by_name_is_always_taken(tmp_path):
+    tree(tmp_path, "tests/c.gddl")
+    (tmp_path / ".gddlignore").write_text("tests/\n")
+    assert rel(tmp_path, workspace_files([tmp_path / "tests" / "c.gddl"])) == {"tests/c.gddl"}
+    # the .gddlignore of a folder applies below that folder only
+    assert rel(tmp_path, workspace_files([tmp_path / "tests"])) == {"tests/c.gddl"}
+
+
+def test_symlinked_folders_are_not_followed(tmp_path):
+    outside = tmp_path / "outside"
+    tree(outside, "o.gddl")
+    ws = tmp_path / "ws"
+    tree(ws, "a.gddl")
+    (ws / "link").symlink_to(outside, target_is_directory=True)
+    assert rel(ws, workspace_files([ws])) == {"a.gddl"}
+
+
+def test_the_repository_root_is_the_examples_workspace():
+    # The repository's .gddlignore keeps the broken test cases and the standard library
+    # out: at its root the workspace is the examples, with their one deliberate error.
+    analysis = analyze([REPO])
+    files = {Path(p).relative_to(REPO).parts[0] for p in analysis.files if not p.endswith("stdlib/units.gddl")}
+    assert files == {"examples"}
+    assert [d.code for d in analysis.errors] == ["hand-cannot-perform-task"]
+
+
+def test_gddl_check_honours_gddlignore(tmp_path):
+    tree(tmp_path, "ok.gddl")
+    (tmp_path / "cases").mkdir()
+    (tmp_path / "cases" / "broken.gddl").write_text("broken: Object {\n")
+    check = [sys.executable, "-m", "gddl_lang.cli", "check", str(tmp_path)]
+    assert subprocess.run(check, capture_output=True, cwd=REPO).returncode == 1
+    (tmp_path / ".gddlignore").write_text("cases/\n")
+    done = subprocess.run(check, capture_output=True, text=True, cwd=REPO)
+    assert done.returncode == 0 and "1 file(s) checked" in done.stderr
