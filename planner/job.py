@@ -1,8 +1,10 @@
 """A plan run as a separate process for an editor: `python -m planner.job REQUEST.json`.
 
-The request (JSON): `{"roots": [...], "overlays": {path: text}, "spec": name,
-"samples": N, "seed": S, "out": result.json, "report": report.md | null}`; overlays are
-the editor's unsaved texts. The job prints one JSON event per line on stdout:
+The request (JSON): `{"roots": [...], "files": [...], "overlays": {path: text}, "spec":
+name, "samples": N, "seed": S, "out": result.json, "report": report.md | null}`; `files`
+are the workspace's files exactly as the language server has them (its exclusions
+applied; without `files`, every file under `roots` that `.gddlignore` keeps), overlays
+are the editor's unsaved texts. The job prints one JSON event per line on stdout:
 `{"event": "begin", "total": N}`, `{"event": "progress", "done": d, "total": N}`, and
 last one of `{"event": "done", "result": path, "report": path, "summary": {...}}`,
 `{"event": "refused", "message": ..., "diagnostics": [...]}` (the specification has
@@ -16,7 +18,7 @@ import time
 import traceback
 from pathlib import Path
 
-from gddl_lang.analysis import analyze
+from gddl_lang.analysis import analyze, parse_sources, with_diagnostics
 from gddl_lang.files import write_atomic
 from planner.plan import PlanError, plan
 from planner.problem import ProblemError, build_problem
@@ -32,8 +34,19 @@ def emit(event: str, **fields) -> None:
     sys.stdout.flush()
 
 
+def workspace_analysis(request: dict):
+    """The analysis of the server's workspace: its `files` (with the overlays' texts)."""
+    overlays = request.get("overlays") or {}
+    files = request.get("files")
+    if not isinstance(files, list):
+        return analyze(request.get("roots", ()), overlays=overlays or None)
+    parsed, unreadable = parse_sources(sorted(set(map(str, files)) | set(overlays)), overlays)
+    analysis = analyze(files=parsed)
+    return with_diagnostics(analysis, unreadable) if unreadable else analysis
+
+
 def run(request: dict) -> int:
-    analysis = analyze(request.get("roots", ()), overlays=request.get("overlays") or None)
+    analysis = workspace_analysis(request)
     spec = request["spec"]
     built = build_problem(analysis, spec, request.get("roots", ()))
     if isinstance(built, ProblemError):

@@ -15,6 +15,7 @@ class Settings:
     seed: int = 0
     exclude: tuple[str, ...] = DEFAULT_EXCLUDE
     show_report: bool = True      # open the Markdown report of a plan (window/showDocument)
+    show_messages: bool = True    # tell a plan's outcome with window/showMessage
 
 
 def _int(value: Any, default: int, low: int, high: int) -> int:
@@ -38,4 +39,5 @@ def from_options(options: Any, base: Settings = Settings()) -> Settings:
         samples=_int(plan.get("samples", base.samples), base.samples, 1, 100_000),
         seed=_int(plan.get("seed", base.seed), base.seed, 0, 2**31 - 1),
         exclude=tuple(str(x) for x in exclude) if isinstance(exclude, list) else base.exclude,
-        show_report=plan["showReport"] if isinstance(plan.get("showReport"), bool) else base.show_report)
+        show_report=plan["showReport"] if isinstance(plan.get("showReport"), bool) else base.show_report,
+        show_messages=plan["showMessages"] if isinstance(plan.get("showMessages"), bool) else base.show_messages)

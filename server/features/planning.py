@@ -81,14 +81,23 @@ def register(server) -> None:
             return {"status": "failed", "message": str(err), "result": None}
 
 
-def outcome(server, status: str, message: str, result: str | None = None, level=lsp.MessageType.Info) -> dict:
-    server.window_show_message(lsp.ShowMessageParams(type=level, message=message))
-    return {"status": status, "message": message, "result": result}
+def outcome(server, status: str, message: str, result: str | None = None, level=lsp.MessageType.Info,
+            reason: str | None = None) -> dict:
+    """The command's answer; also a message to the user unless the client shows answers
+    itself (`plan.showMessages: false`, as the VS Code extension says: one toast, not two).
+    `reason` says why a plan was refused: "errors", "running", "unknown" or "invalid"."""
+    if server.settings.show_messages:
+        server.window_show_message(lsp.ShowMessageParams(type=level, message=message))
+    answer = {"status": status, "message": message, "result": result}
+    if reason is not None:
+        answer["reason"] = reason
+    return answer
 
 
 async def run_plan(server, arg) -> dict:
     if not isinstance(arg, dict) or not isinstance(arg.get("name"), str):
-        return outcome(server, "refused", f"{COMMAND} needs {{uri, name}}", level=lsp.MessageType.Error)
+        return outcome(server, "refused", f"{COMMAND} needs {{uri, name}}", level=lsp.MessageType.Error,
+                       reason="invalid")
     await server._wait_ready()
     server.flush()
     analysis = server.analysis
@@ -96,16 +105,17 @@ async def run_plan(server, arg) -> dict:
     spec = _find(analysis, arg["name"], path)
     if spec is None:
         return outcome(server, "refused", f"no GraspSpecification '{arg['name']}' in the workspace",
-                       level=lsp.MessageType.Warning)
+                       level=lsp.MessageType.Warning, reason="unknown")
     path = spec.span.path
     errors = _errors(analysis, spec)
     if errors:
         first = errors[0]
         where = f"{Path(first.span.path).name}:{first.span.line + 1}"
         return outcome(server, "refused", f"'{spec.name}' has {len(errors)} error(s) to fix before planning; "
-                       f"first: {where}: {first.message}", level=lsp.MessageType.Warning)
+                       f"first: {where}: {first.message}", level=lsp.MessageType.Warning, reason="errors")
     if spec.qname in server.plans:
-        return outcome(server, "refused", f"a plan of '{spec.name}' is already running", level=lsp.MessageType.Warning)
+        return outcome(server, "refused", f"a plan of '{spec.name}' is already running",
+                       level=lsp.MessageType.Warning, reason="running")
     samples = max(1, _int(arg.get("samples"), server.settings.samples))
     seed = max(0, _int(arg.get("seed"), server.settings.seed))
     folder = results_folder(server, path)
@@ -121,7 +131,8 @@ async def run_plan(server, arg) -> dict:
             server.work_done_progress.begin(token, lsp.WorkDoneProgressBegin(
                 title=f"Plan grasp: {spec.name}", message=f"{samples} samples", percentage=0, cancellable=True))
         done = await _execute(server, run, token if progress else None, {
-            "roots": server.roots or [str(Path(path).parent)], "overlays": _overlays(server), "spec": spec.qname,
+            "roots": server.roots or [str(Path(path).parent)], "files": _files(server),
+            "overlays": _overlays(server), "spec": spec.qname,
             "samples": samples, "seed": seed, "out": str(out), "report": str(report)})
     finally:
         server.plans.pop(spec.qname, None)
@@ -208,7 +219,7 @@ def _finish(server, spec, run: Run, done: dict | None, token) -> dict:
     if kind == "refused":
         end("refused")
         return outcome(server, "refused", f"'{spec.name}' cannot be planned: {done.get('message')}",
-                       level=lsp.MessageType.Warning)
+                       level=lsp.MessageType.Warning, reason="errors" if done.get("diagnostics") else "problem")
     end("failed")
     message = (done or {}).get("message") or "the planner stopped without a result"
     return outcome(server, "failed", f"planning '{spec.name}' failed: {message}", level=lsp.MessageType.Error)
@@ -271,6 +282,12 @@ def _find(analysis, name: str, path: str | None) -> m.SpecificationDecl | None:
 def _errors(analysis, spec) -> list:
     from planner.problem import specification_errors
     return [d for d in specification_errors(analysis, spec) if d.severity == ERROR]
+
+
+def _files(server) -> list[str]:
+    """The workspace's files as the server analyses them (its exclusions applied, open
+    documents outside it included): the job analyses exactly these."""
+    return server.project.paths()
 
 
 def _overlays(server) -> dict[str, str]:

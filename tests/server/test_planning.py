@@ -135,3 +135,40 @@ async def test_a_saved_result_shows_after_a_restart(workspace_dir):
     finally:
         await client.shutdown_session()
         await client.stop()
+
+
+async def test_the_job_plans_the_workspace_the_server_sees(tmp_path):
+    # The broken test cases, which redeclare the example's names, left out by the client's `exclude`
+    # and by `.gddlignore`: the server shows one error; the plan job must not see them.
+    import shutil
+
+    from pytest_lsp import ClientServerConfig
+
+    from .conftest import SERVER, capabilities, copy_examples
+    ws = copy_examples(tmp_path).resolve()
+    cases = Path(__file__).resolve().parents[1] / "cases" / "checks"
+    shutil.copytree(cases, ws / "tests" / "cases")
+    shutil.copytree(cases, ws / "generated")
+    (ws / ".gddlignore").write_text("generated/\n")
+    client = await ClientServerConfig(server_command=SERVER).start()
+    try:
+        client.feature(lsp.CLIENT_REGISTER_CAPABILITY)(lambda params: None)
+        client.feature(lsp.WORKSPACE_CODE_LENS_REFRESH)(lambda params: None)
+        await client.initialize_session(lsp.InitializeParams(
+            capabilities=capabilities(), root_uri=ws.as_uri(),
+            workspace_folders=[lsp.WorkspaceFolder(uri=ws.as_uri(), name="ws")],
+            initialization_options={"exclude": ["/tests/**"], "plan": {"showMessages": False}}))
+        uri = (ws / "spray_bottle" / "prototype.gddl").as_uri()
+        await wait_for_diagnostics(client, uri, lambda ds: len(ds) > 0)
+        assert not any("tests/cases" in u or "generated" in u for u in client.diagnostics)
+        shown = len(client.messages)
+        result = await client.workspace_execute_command_async(plan_args(ws, SPEC, 2))
+        assert result["status"] == "done", result
+        # the client shows outcomes itself: no second toast from the server
+        refused = await client.workspace_execute_command_async(plan_args(ws, "gripper_spray_with_spray_bottle", 2))
+        assert refused["status"] == "refused" and refused["reason"] == "errors"
+        assert "1 error(s)" in refused["message"]
+        assert len(client.messages) == shown
+    finally:
+        await client.shutdown_session()
+        await client.stop()
