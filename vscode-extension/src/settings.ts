@@ -224,18 +224,24 @@ export type InitializationOptions = GddlSettings & {
      * Always false from VS Code: the extension shows the result in its own panel.
      */
     showReport: boolean;
+    /**
+     * Whether the server tells a plan's outcome with `window/showMessage`. Always false
+     * from VS Code: the extension tells it itself (one message, not two).
+     */
+    showMessages: boolean;
   };
 };
 
 /**
  * The `initializationOptions` sent to the server: the normalized `gddl` section plus
  * what only this client decides, e.g. `{server: {...}, trace: {server: "off"},
- * plan: {samples: 200, seed: 0, showReport: false}, diagnostics: {debounceMs: 300},
+ * plan: {samples: 200, seed: 0, showReport: false, showMessages: false}, diagnostics: {debounceMs: 300},
  * exclude: [...]}`.
  */
 export function initializationOptions(settings: GddlSettings): InitializationOptions {
   const options = JSON.parse(JSON.stringify(settings)) as InitializationOptions;
   options.plan.showReport = false;
+  options.plan.showMessages = false;
   return options;
 }
 

@@ -17,9 +17,9 @@ export function planUi(extensionUri: vscode.Uri, showOutput: () => void): PlanUi
   return {
     openResult: (path, message) => ResultsPanel.show(extensionUri, path, message),
     showInformation: (message) => void vscode.window.showInformationMessage(message),
-    showWarning: (message, status) => {
-      const action = status === 'refused' ? SHOW_PROBLEMS : OPEN_OUTPUT;
-      void vscode.window.showWarningMessage(message, action).then((choice) => {
+    showWarning: (message, action) => {
+      const buttons = action === 'problems' ? [SHOW_PROBLEMS] : action === 'output' ? [OPEN_OUTPUT] : [];
+      void vscode.window.showWarningMessage(message, ...buttons).then((choice) => {
         if (choice === SHOW_PROBLEMS) void vscode.commands.executeCommand('workbench.actions.view.problems');
         else if (choice === OPEN_OUTPUT) showOutput();
       });

@@ -51,13 +51,16 @@ export function webviewHtml(o: HtmlOptions): string {
   <section id="view-section">
     <div id="view" tabindex="0" aria-label="3D view: drag to orbit, right-drag to pan, wheel to zoom"></div>
     <div id="view-bar"><span id="detail"></span><span id="legend"></span>
-    <button id="reset-view" type="button" title="Frame the whole scene">Reset view</button></div>
+    <button id="reset-view" type="button" title="Frame the object and the hand">Reset view</button></div>
   </section>
   <section id="tables">
     <h2>Grasps</h2>
+    <div id="grasps-box">
     <table id="grasps" aria-label="Grasps"><thead><tr>
-      <th>Rank</th><th>Passed</th><th>Score</th><th title="Ferrari–Canny epsilon">ε</th><th>Task scale</th><th>Failing criteria</th>
+      <th>Rank</th><th>Passed</th><th>Score</th><th title="Ferrari–Canny epsilon (of EpsilonQuality, else of ForceClosure)">ε</th><th>Task scale</th><th>Failing criteria</th>
     </tr></thead><tbody></tbody></table>
+    </div>
+    <div id="details">
     <h2 id="criteria-title">Criteria</h2>
     <table id="criteria" aria-label="Criteria of the selected grasp"><thead><tr>
       <th>Task</th><th>Criterion</th><th>Value</th><th>Threshold</th><th>Verdict</th><th>Reason</th>
@@ -66,6 +69,7 @@ export function webviewHtml(o: HtmlOptions): string {
     <table id="contacts" aria-label="Contacts of the selected grasp"><thead><tr>
       <th>#</th><th>Hand link</th><th>Object link</th><th>Regions</th><th>Point (m)</th>
     </tr></thead><tbody></tbody></table>
+    </div>
   </section>
 </main>
 <script nonce="${nonce}" src="${escapeAttr(o.scriptUri)}"></script>
@@ -73,10 +77,16 @@ export function webviewHtml(o: HtmlOptions): string {
 </html>`;
 }
 
+// One screen, nothing scrolls away: the 3D view beside the tables (one above the other
+// when the panel is narrow); the grasp list scrolls in its own box, the selected grasp's
+// criteria and contacts in theirs. At 1280x800 the view, the criteria and the list show
+// together whether the panel has the whole window or half of it.
 const STYLE = `
 [hidden] { display: none !important; }
-body { margin: 0; padding: 0 12px 12px; color: var(--vscode-foreground); background: var(--vscode-editor-background);
-  font-family: var(--vscode-font-family); font-size: var(--vscode-font-size); }
+html { height: 100%; }
+body { margin: 0; padding: 0 12px 8px; color: var(--vscode-foreground); background: var(--vscode-editor-background);
+  font-family: var(--vscode-font-family); font-size: var(--vscode-font-size);
+  height: 100%; box-sizing: border-box; display: flex; flex-direction: column; }
 header { display: flex; flex-wrap: wrap; align-items: baseline; gap: 4px 16px; padding: 8px 0; }
 h1 { font-size: 1.3em; margin: 0; }
 h2 { font-size: 1.05em; margin: 14px 0 4px; }
@@ -86,9 +96,11 @@ h2 { font-size: 1.05em; margin: 14px 0 4px; }
 #summary .message::before { content: none !important; }
 #error { padding: 8px; border: 1px solid var(--vscode-inputValidation-errorBorder);
   background: var(--vscode-inputValidation-errorBackground); white-space: pre-wrap; }
-main { display: flex; flex-wrap: wrap; gap: 12px; }
-#view-section { flex: 1 1 420px; min-width: 300px; }
-#view { position: relative; height: 55vh; min-height: 260px; border: 1px solid var(--vscode-panel-border); outline: none; }
+main { flex: 1; min-height: 0; display: grid; gap: 12px; grid-template-columns: minmax(280px, 1fr) minmax(300px, 1fr);
+  grid-template-rows: minmax(0, 1fr); }
+@media (max-width: 760px) { main { grid-template-columns: minmax(0, 1fr); grid-template-rows: minmax(200px, 42%) minmax(0, 1fr); } }
+#view-section { display: flex; flex-direction: column; min-height: 0; min-width: 0; }
+#view { position: relative; flex: 1; min-height: 160px; border: 1px solid var(--vscode-panel-border); outline: none; }
 #view:focus { border-color: var(--vscode-focusBorder); }
 #view canvas { display: block; width: 100%; height: 100%; }
 #view .notice { padding: 12px; color: var(--vscode-descriptionForeground); }
@@ -96,7 +108,11 @@ main { display: flex; flex-wrap: wrap; gap: 12px; }
 #detail { flex: 1; }
 #legend span { margin-left: 8px; white-space: nowrap; }
 #legend i { display: inline-block; width: 10px; height: 10px; margin-right: 3px; border: 1px solid var(--vscode-panel-border); }
-#tables { flex: 1 1 420px; min-width: 300px; overflow-x: auto; }
+#tables { display: flex; flex-direction: column; min-height: 0; min-width: 0; }
+#tables h2:first-child { margin-top: 0; }
+#grasps-box { flex: 0 1 auto; max-height: 42%; min-height: 90px; overflow: auto; }
+#details { flex: 1 1 0; min-height: 120px; overflow: auto; }
+#grasps thead th { position: sticky; top: 0; background: var(--vscode-editor-background); }
 table { border-collapse: collapse; width: 100%; }
 th, td { text-align: left; padding: 3px 6px; border-bottom: 1px solid var(--vscode-panel-border); vertical-align: top; }
 td.num { text-align: right; font-variant-numeric: tabular-nums; }

@@ -4,7 +4,10 @@
  * registers a client command of that name that sends `workspace/executeCommand`. This
  * middleware looks at the answer,
  *   {status: "done" | "cancelled" | "refused" | "failed", message, result: path | null},
- * and opens the results panel on "done", or tells the user why there is none.
+ * and opens the results panel on "done", or tells the user why there is none. (The
+ * extension asks the server not to tell it as well: `plan.showMessages: false`.) A
+ * refusal carries `reason`: "errors" (offer *Show Problems*), "running", "unknown",
+ * "invalid" or "problem"; a server without it is read as "errors".
  *
  * Pure: no `vscode` import; the user interface is injected (PlanUi).
  */
@@ -20,14 +23,19 @@ export interface PlanCommandResult {
   message: string;
   /** Absolute path of the result JSON, or null. */
   result: string | null;
+  /** Why a plan was refused ("errors", "running", ...), or null. */
+  reason: string | null;
 }
+
+/** The button a warning offers: the Problems view, the server's output, or none. */
+export type WarningAction = 'problems' | 'output' | null;
 
 export interface PlanUi {
   /** Opens (or reuses) the results panel on the file; rejects when it cannot be read. */
   openResult(path: string, message: string | null): Promise<unknown>;
   showInformation(message: string): unknown;
-  /** A plan that was refused (errors in the specification) or failed. */
-  showWarning(message: string, status: 'refused' | 'failed'): unknown;
+  /** A plan that was refused or failed, with the button to offer. */
+  showWarning(message: string, action: WarningAction): unknown;
   showError(message: string): unknown;
 }
 
@@ -43,7 +51,14 @@ export function parsePlanCommandResult(value: unknown): PlanCommandResult | unde
     status: v.status as PlanStatus,
     message: typeof v.message === 'string' ? v.message : '',
     result: typeof v.result === 'string' && v.result !== '' ? v.result : null,
+    reason: typeof v.reason === 'string' ? v.reason : null,
   };
+}
+
+/** *Show Problems* only when errors are the reason; *Show Output* when the planner failed. */
+export function warningAction(answer: PlanCommandResult): WarningAction {
+  if (answer.status === 'failed') return 'output';
+  return answer.reason === null || answer.reason === 'errors' ? 'problems' : null;
 }
 
 const errorText = (err: unknown) => (err instanceof Error ? err.message : String(err));
@@ -73,7 +88,7 @@ export async function reportPlanOutcome(value: unknown, ui: PlanUi): Promise<voi
       return;
     case 'refused':
     case 'failed':
-      ui.showWarning(answer.message || (answer.status === 'refused' ? 'Planning was refused.' : 'Planning failed.'), answer.status);
+      ui.showWarning(answer.message || (answer.status === 'refused' ? 'Planning was refused.' : 'Planning failed.'), warningAction(answer));
       return;
   }
 }

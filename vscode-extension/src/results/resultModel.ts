@@ -331,7 +331,10 @@ export interface GraspRow {
   rank: number;
   passed: boolean;
   score: number;
-  /** Ferrari–Canny epsilon (the smallest EpsilonQuality value), or null when not evaluated. */
+  /**
+   * Ferrari–Canny epsilon: the smallest EpsilonQuality value, else the smallest
+   * ForceClosure value (the planner gives ε as ForceClosure's value), or null.
+   */
   epsilon: number | null;
   /** Task wrench scale (the smallest TaskWrenchSpace value over the tasks), or null. */
   taskScale: number | null;
@@ -365,7 +368,7 @@ export function graspRows(plan: PlanResult): GraspRow[] {
     rank: g.rank,
     passed: g.passed,
     score: g.score,
-    epsilon: smallest(valuesOf(g, 'EpsilonQuality')),
+    epsilon: smallest(valuesOf(g, 'EpsilonQuality')) ?? smallest(valuesOf(g, 'ForceClosure')),
     taskScale: smallest(valuesOf(g, 'TaskWrenchSpace')),
     failing: g.criteria.filter((c) => !c.passed).map((c) => `${c.criterion} (${c.task})`),
     choice: g.choice,

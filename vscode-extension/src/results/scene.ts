@@ -278,7 +278,9 @@ export function buildScene(plan: PlanResult, selected: number, options: SceneOpt
 
   // Opaque first, translucent last (the order a renderer without sorting needs).
   const meshes = [...object, ...hand, ...markers.filter((m) => m.opacity >= 1), ...markers.filter((m) => m.opacity < 1), ...regions];
-  return { meshes, bounds: boundsOf(meshes) };
+  // The camera frames the object and the hand: a region such as the 50 cm spray cone
+  // would make both tiny. Without them, whatever is drawn.
+  return { meshes, bounds: boundsOf([...object, ...hand]) ?? boundsOf(meshes) };
 }
 
 /**

@@ -121,7 +121,7 @@ describe('activation', () => {
     assert.deepEqual(init.received.params.initializationOptions, {
       server: { command: [process.execPath, fakeServer, '--stdio'], pythonPath: null },
       trace: { server: 'off' },
-      plan: { samples: 1, seed: 7, showReport: false },
+      plan: { samples: 1, seed: 7, showReport: false, showMessages: false },
       diagnostics: { debounceMs: 300 },
       exclude: ['/tests/**'],
     });

@@ -177,7 +177,7 @@ describe('table rows', () => {
       [
         { index: 0, rank: 1, passed: true, score: 2.5, epsilon: 0.0812, taskScale: 1.31, failing: [], contacts: 3 },
         {
-          index: 1, rank: 2, passed: false, score: -Infinity, epsilon: null, taskScale: 0,
+          index: 1, rank: 2, passed: false, score: -Infinity, epsilon: 0, taskScale: 0,
           failing: [
             'ForceClosure (spray_task.carry)',
             'EpsilonQuality (spray_task.carry)',
@@ -189,6 +189,15 @@ describe('table rows', () => {
       ],
     );
     assert.equal(rows[0].choice, 'rear_approach_strategy: small_cylindrical_power_grasp + hook_finger_2');
+  });
+
+  it('epsilon comes from ForceClosure when there is no EpsilonQuality (as gddl plan writes it)', () => {
+    const data = JSON.parse(text);
+    for (const g of data.grasps) g.criteria = g.criteria.filter((c: any) => c.criterion !== 'EpsilonQuality');
+    data.grasps[0].criteria.find((c: any) => c.criterion === 'ForceClosure').value = 0.0909;
+    assert.deepEqual(graspRows(parsePlanResult(data)).map((r) => r.epsilon), [0.0909, 0]);
+    for (const g of data.grasps) g.criteria = g.criteria.filter((c: any) => c.criterion !== 'ForceClosure');
+    assert.deepEqual(graspRows(parsePlanResult(data)).map((r) => r.epsilon), [null, null]);
   });
 
   it('per-criterion rows of the selected grasp', () => {

@@ -63,7 +63,7 @@ describe('ResultsController', () => {
       p.rows.map((r) => [r.rank, r.passed, r.score, r.epsilon, r.taskScale, r.failing.length]),
       [
         [1, true, '2.5', '0.0812', '1.31', 0],
-        [2, false, '−∞', '—', '0', 4],
+        [2, false, '−∞', '0', '0', 4],
       ],
     );
     assert.equal(s.type, 'selection');
@@ -156,8 +156,8 @@ class FakeUi implements PlanUi {
   showInformation(message: string): void {
     this.calls.push(['info', message]);
   }
-  showWarning(message: string, status: string): void {
-    this.calls.push(['warning', message, status]);
+  showWarning(message: string, action: string | null): void {
+    this.calls.push(['warning', message, action]);
   }
   showError(message: string): void {
     this.calls.push(['error', message]);
@@ -185,7 +185,22 @@ describe('gddl.planGrasp middleware', () => {
       const ui = new FakeUi();
       const message = status === 'refused' ? 'sdh_spray_with_spray_bottle has 2 errors: fix them first' : 'the planner crashed';
       await planGraspMiddleware(ui)(PLAN_GRASP_COMMAND, args, () => ({ status, message, result: null }));
-      assert.deepEqual(ui.calls, [['warning', message, status]]);
+      assert.deepEqual(ui.calls, [['warning', message, status === 'refused' ? 'problems' : 'output']]);
+    }
+  });
+
+  it('offers Show Problems only when errors are the reason of a refusal', async () => {
+    const cases: Array<[string, string | undefined, string | null]> = [
+      ['refused', 'errors', 'problems'],
+      ['refused', 'running', null],
+      ['refused', 'unknown', null],
+      ['refused', undefined, 'problems'],
+      ['failed', undefined, 'output'],
+    ];
+    for (const [status, reason, action] of cases) {
+      const ui = new FakeUi();
+      await reportPlanOutcome({ status, message: 'm', result: null, reason }, ui);
+      assert.deepEqual(ui.calls, [['warning', 'm', action]], `${status} ${reason}`);
     }
   });
 
@@ -242,9 +257,10 @@ describe('gddl.planGrasp middleware', () => {
 
   it('parses the answer strictly', () => {
     assert.deepEqual(parsePlanCommandResult({ status: 'done', message: 'm', result: '/r.json' }), {
-      status: 'done', message: 'm', result: '/r.json',
+      status: 'done', message: 'm', result: '/r.json', reason: null,
     });
-    assert.deepEqual(parsePlanCommandResult({ status: 'refused' }), { status: 'refused', message: '', result: null });
+    assert.deepEqual(parsePlanCommandResult({ status: 'refused' }), { status: 'refused', message: '', result: null, reason: null });
+    assert.equal(parsePlanCommandResult({ status: 'refused', reason: 'running' })?.reason, 'running');
     assert.equal(parsePlanCommandResult({ status: 'done', result: 3 }), undefined);
     assert.equal(parsePlanCommandResult({ status: 'done', message: {} }), undefined);
     assert.equal(parsePlanCommandResult('done'), undefined);

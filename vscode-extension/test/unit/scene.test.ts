@@ -223,18 +223,19 @@ describe('buildScene', () => {
     assert.match(cone.label, /μ 0\.2/);
   });
 
-  it('frames the camera on everything drawn', () => {
+  it('frames the camera on the object and the hand, not on the regions', () => {
     const view = buildScene(plan, 0);
     const b = view.bounds!;
-    const all = view.meshes.flatMap(points);
+    const framed = view.meshes.filter((m) => m.group === 'object' || m.group === 'hand').flatMap(points);
     for (let k = 0; k < 3; k++) {
-      assert.equal(b.min[k], Math.min(...all.map((p) => p[k])));
-      assert.equal(b.max[k], Math.max(...all.map((p) => p[k])));
+      assert.equal(b.min[k], Math.min(...framed.map((p) => p[k])));
+      assert.equal(b.max[k], Math.max(...framed.map((p) => p[k])));
       assert.ok(Math.abs(b.center[k] - (b.min[k] + b.max[k]) / 2) < EPS);
     }
-    for (const p of all) assert.ok(dist(p, b.center) <= b.radius + EPS);
-    // The spray cone reaches down to x = 0.3 - 0.25 and out to x = 0.55.
-    assert.ok(b.max[0] >= 0.55 - EPS);
+    for (const p of framed) assert.ok(dist(p, b.center) <= b.radius + EPS);
+    // The spray cone reaches out to x = 0.55: drawn, but not framed.
+    const cone = view.meshes.filter((m) => m.group === 'region').flatMap(points);
+    assert.ok(Math.max(...cone.map((p) => p[0])) >= 0.55 - EPS && b.max[0] < 0.55 - EPS);
     assert.equal(boundsOf([]), null);
   });
 

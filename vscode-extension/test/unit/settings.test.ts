@@ -170,7 +170,7 @@ describe('command lines', () => {
 describe('what the server receives', () => {
   it('initializationOptions is the normalized section as plain JSON, with plan.showReport false', () => {
     const options = initializationOptions(DEFAULT_SETTINGS);
-    assert.deepEqual(options, { ...DEFAULT_SETTINGS, plan: { ...DEFAULT_SETTINGS.plan, showReport: false } });
+    assert.deepEqual(options, { ...DEFAULT_SETTINGS, plan: { ...DEFAULT_SETTINGS.plan, showReport: false, showMessages: false } });
     assert.notEqual(options, DEFAULT_SETTINGS);
     assert.equal(JSON.stringify(JSON.parse(JSON.stringify(options))), JSON.stringify(options));
     assert.deepEqual(DEFAULT_SETTINGS.plan, { samples: 200, seed: 0 }, 'the defaults are not touched');
@@ -178,7 +178,7 @@ describe('what the server receives', () => {
 
   it('always asks the server not to open its own report in VS Code', () => {
     const { settings } = readSettings(getterOf({ 'plan.samples': 5, 'plan.seed': 3 }));
-    assert.deepEqual(initializationOptions(settings).plan, { samples: 5, seed: 3, showReport: false });
+    assert.deepEqual(initializationOptions(settings).plan, { samples: 5, seed: 3, showReport: false, showMessages: false });
   });
 
   it('shapes the answer to workspace/configuration for gddl sections only', () => {
