@@ -22,6 +22,7 @@ from gddl_lang.diagnostics import ERROR
 from ..convert import path_to_uri, uri_to_path
 
 COMMAND = "gddl.planGrasp"
+CANCEL = "gddl.cancelPlan"
 KILL_GRACE = 0.3      # seconds between SIGTERM and SIGKILL of a cancelled plan
 
 
@@ -31,6 +32,7 @@ class Run:
     process: asyncio.subprocess.Process | None = None
     cancelled: bool = False
     events: list = field(default_factory=list)
+    stop: asyncio.Future = field(default_factory=asyncio.Future)   # set by gddl.cancelPlan
 
 
 def register(server) -> None:
@@ -55,8 +57,11 @@ def register(server) -> None:
         path = uri_to_path(params.text_document.uri)
         lenses = []
         for spec in specs_in(path):
-            title = "Planning…" if spec.qname in server.plans else "Plan grasp"
-            lenses.append(lsp.CodeLens(range=server.range(spec.name_span), command=command_for(path, spec, title)))
+            if spec.qname in server.plans:     # while it runs, the lens cancels it
+                command = lsp.Command(title="Planning… (cancel)", command=CANCEL, arguments=[{"name": spec.qname}])
+            else:
+                command = command_for(path, spec)
+            lenses.append(lsp.CodeLens(range=server.range(spec.name_span), command=command))
         return lenses
 
     def plan_actions(path: str, params: lsp.CodeActionParams) -> list:
@@ -79,6 +84,20 @@ def register(server) -> None:
         except Exception as err:     # never down: the command fails with a message
             server.log_error(f"{COMMAND} failed: {type(err).__name__}: {err}")
             return {"status": "failed", "message": str(err), "result": None}
+
+    @server.command(CANCEL)
+    def cancel_plan(*args):
+        """Stops the running plan of `{name}` (every running plan without a name): for
+        clients whose progress UI has no cancel button (VS Code's status bar, Neovim)."""
+        arg = args[0] if args and isinstance(args[0], dict) else {}
+        name = arg.get("name") if isinstance(arg.get("name"), str) else None
+        stopped = []
+        for qname, run in list(server.plans.items()):
+            if name is None or name in (qname, qname.rsplit(".", 1)[-1]):
+                if not run.stop.done():
+                    run.stop.set_result(True)
+                stopped.append(qname)
+        return {"cancelled": stopped}
 
 
 def outcome(server, status: str, message: str, result: str | None = None, level=lsp.MessageType.Info,
@@ -153,8 +172,8 @@ async def _execute(server, run: Run, token, request: dict) -> dict | None:
         last = None
         while True:
             reader = asyncio.ensure_future(run.process.stdout.readline())
-            finished, _ = await asyncio.wait({reader, cancel}, return_when=asyncio.FIRST_COMPLETED)
-            if cancel in finished or reader not in finished:
+            finished, _ = await asyncio.wait({reader, cancel, run.stop}, return_when=asyncio.FIRST_COMPLETED)
+            if reader not in finished or cancel in finished or run.stop in finished:
                 reader.cancel()
                 run.cancelled = True
                 await _kill(run.process)

@@ -120,6 +120,33 @@ async def test_cancel_stops_the_planner_within_a_second_and_hover_answers_meanwh
     assert result["status"] == "cancelled"
 
 
+async def test_the_planning_lens_and_gddl_cancel_plan_stop_it(client, workspace_dir):
+    # For clients whose progress has no cancel button (VS Code's status bar, Neovim).
+    before = set(client.progress_reports)
+    task = asyncio.ensure_future(client.workspace_execute_command_async(plan_args(workspace_dir, SPEC, 5000)))
+    deadline = time.monotonic() + 60
+    while not (set(client.progress_reports) - before):
+        assert time.monotonic() < deadline, "no progress"
+        await client.wait_for_notification(lsp.PROGRESS)
+    path = workspace_dir / "spray_bottle" / "prototype.gddl"
+    lenses = await client.text_document_code_lens_async(lsp.CodeLensParams(
+        text_document=lsp.TextDocumentIdentifier(uri=path.as_uri())))
+    running = [lens.command for lens in lenses if lens.command.arguments[0]["name"].endswith(SPEC)]
+    assert [(c.title, c.command) for c in running] == [("Planning… (cancel)", "gddl.cancelPlan")]
+    cancelled_at = time.monotonic()
+    answer = await client.workspace_execute_command_async(lsp.ExecuteCommandParams(
+        command=running[0].command, arguments=running[0].arguments))
+    assert answer["cancelled"] == [SPEC]
+    while job_pids():
+        assert time.monotonic() - cancelled_at < 1.0, "the planner process is still running"
+        await asyncio.sleep(0.02)
+    result = await asyncio.wait_for(task, 10)
+    assert result["status"] == "cancelled"
+    nothing = await client.workspace_execute_command_async(lsp.ExecuteCommandParams(
+        command="gddl.cancelPlan", arguments=[{}]))
+    assert nothing["cancelled"] == []
+
+
 async def test_a_saved_result_shows_after_a_restart(workspace_dir):
     # A new server on the same folder finds the result the plan above wrote.
     from pytest_lsp import ClientServerConfig

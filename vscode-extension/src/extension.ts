@@ -68,6 +68,9 @@ export async function activate(context: vscode.ExtensionContext): Promise<void> 
     vscode.commands.registerCommand('gddl.restartServer', () => ctl.restart('restart requested')),
     vscode.commands.registerCommand('gddl.showOutput', () => output.show(true)),
     vscode.commands.registerCommand('gddl.showPlanResult', (arg?: unknown) => showPlanResult(context.extensionUri, arg)),
+    // Progress shows in the status bar, which has no Cancel button: this (and the
+    // "Planning… (cancel)" code lens) asks the server to stop every running plan.
+    vscode.commands.registerCommand('gddl.cancelPlanning', () => cancelPlanning()),
     registerResultsPanelSerializer(context.extensionUri),
     { dispose: () => ResultsPanel.instance?.dispose() },
     vscode.workspace.onDidChangeConfiguration((e) => {
@@ -312,5 +315,16 @@ class ServerController implements vscode.Disposable {
     } catch {
       await vscode.window.showTextDocument(readme);
     }
+  }
+}
+
+/** *GDDL: Cancel Planning*: the server's `gddl.cancelPlan` for every running plan. */
+async function cancelPlanning(): Promise<void> {
+  try {
+    const answer = (await vscode.commands.executeCommand('gddl.cancelPlan', {})) as { cancelled?: unknown } | undefined;
+    const stopped = Array.isArray(answer?.cancelled) ? answer.cancelled.length : 0;
+    if (stopped === 0) void vscode.window.showInformationMessage('No plan is running.');
+  } catch {
+    void vscode.window.showInformationMessage('No plan is running (the GDDL language server is not running).');
   }
 }

@@ -69,7 +69,7 @@ describe('package.json', () => {
   it('registers every contributed command in extension.ts', () => {
     const source = readFileSync(join(root, 'src/extension.ts'), 'utf8');
     const ids = pkg.contributes.commands.map((c: any) => c.command);
-    assert.deepEqual(ids.sort(), ['gddl.restartServer', 'gddl.showOutput', 'gddl.showPlanResult']);
+    assert.deepEqual(ids.sort(), ['gddl.cancelPlanning', 'gddl.restartServer', 'gddl.showOutput', 'gddl.showPlanResult']);
     for (const id of ids) assert.ok(source.includes(`registerCommand('${id}'`), `${id} is registered`);
   });
 
