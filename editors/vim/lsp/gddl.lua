@@ -15,8 +15,12 @@ local gddl = {
   diagnostics = { debounceMs = 300 },
 }
 
+-- The plan report in a split, one-line messages, progress for require('gddl.lsp').status()
+local ok, gddl_lsp = pcall(require, 'gddl.lsp')
+
 ---@type vim.lsp.Config
 return {
+  handlers = ok and gddl_lsp.handlers or nil,
   cmd = { 'gddl-lsp', '--stdio' },
   filetypes = { 'gddl' },
   root_markers = { 'pyproject.toml', '.git' },
