@@ -98,14 +98,14 @@ h2 { font-size: 1.05em; margin: 14px 0 4px; }
   background: var(--vscode-inputValidation-errorBackground); white-space: pre-wrap; }
 main { flex: 1; min-height: 0; display: grid; gap: 12px; grid-template-columns: minmax(280px, 1fr) minmax(300px, 1fr);
   grid-template-rows: minmax(0, 1fr); }
-@media (max-width: 760px) { main { grid-template-columns: minmax(0, 1fr); grid-template-rows: minmax(200px, 42%) minmax(0, 1fr); } }
+@media (max-width: 760px) { main { grid-template-columns: minmax(0, 1fr); grid-template-rows: minmax(220px, 48%) minmax(0, 1fr); } }
 #view-section { display: flex; flex-direction: column; min-height: 0; min-width: 0; }
 #view { position: relative; flex: 1; min-height: 160px; border: 1px solid var(--vscode-panel-border); outline: none; }
 #view:focus { border-color: var(--vscode-focusBorder); }
 #view canvas { display: block; width: 100%; height: 100%; }
 #view .notice { padding: 12px; color: var(--vscode-descriptionForeground); }
 #view-bar { display: flex; gap: 12px; align-items: center; padding: 4px 0; color: var(--vscode-descriptionForeground); }
-#detail { flex: 1; }
+#detail { flex: 1; min-width: 0; overflow: hidden; text-overflow: ellipsis; white-space: nowrap; }
 #legend span { margin-left: 8px; white-space: nowrap; }
 #legend i { display: inline-block; width: 10px; height: 10px; margin-right: 3px; border: 1px solid var(--vscode-panel-border); }
 #tables { display: flex; flex-direction: column; min-height: 0; min-width: 0; }

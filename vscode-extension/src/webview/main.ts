@@ -267,6 +267,7 @@ function showSelection(m: SelectionMessage): void {
   markSelected(m.index);
   detailText = m.detail;
   $('detail').textContent = m.detail;
+  $('detail').title = m.detail;
   const rank = plan?.rows[m.index]?.rank;
   $('criteria-title').textContent = rank !== undefined ? `Criteria of grasp ${rank}` : 'Criteria';
   ($('criteria') as HTMLTableElement).tBodies[0].replaceChildren(

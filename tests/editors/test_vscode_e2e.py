@@ -1,0 +1,234 @@
+"""The VS Code extension in a real VS Code (code-server 4.100.3 in headless Chromium,
+driven by Playwright) on a copy of the spray bottle: the server starts, highlighting,
+a diagnostic in Problems, hover, completion, definition into the URDF, rename, the
+Plan grasp lens, progress, cancel, the results panel (WebGL context, layout at
+1280x800, row selection). `GDDL_SCREENSHOTS=1` writes the panel's picture to
+docs/images/vscode_results.png. About a minute and a half once code-server is installed.
+"""
+from __future__ import annotations
+
+import os
+import re
+import time
+from pathlib import Path
+
+import pytest
+
+from . import vscode
+
+from playwright.sync_api import Page, sync_playwright
+
+SPEC = "sdh_spray_with_spray_bottle"
+LONG, SHORT = 20000, 8          # samples of the plan that is cancelled, of the one that finishes
+T = 60_000                      # ms: the longest wait for one step
+
+
+@pytest.fixture(scope="module")
+def page(tmp_path_factory):
+    base = tmp_path_factory.mktemp("vscode")
+    entry = vscode.code_server()
+    vsix = vscode.build_vsix(base / "gddl.vsix")
+    ws = vscode.workspace(base / "ws", LONG)
+    server = vscode.start(entry, vsix, base, ws)
+    try:
+        with sync_playwright() as p:
+            browser = p.chromium.launch(executable_path=vscode.chromium(), headless=True, args=vscode.CHROMIUM_ARGS)
+            page = browser.new_page(viewport={"width": 1280, "height": 800})
+            page.set_default_timeout(T)
+            page.workspace = ws
+            page.goto(server.url)
+            page.wait_for_selector(".monaco-workbench")
+            yield page
+            browser.close()
+    finally:
+        server.stop()
+
+
+# ---- driving the workbench ---------------------------------------------------------
+
+def open_file(page: Page, name: str) -> None:
+    page.keyboard.press("Escape")
+    page.keyboard.press("Control+P")
+    page.wait_for_selector(".quick-input-widget:visible input")
+    page.keyboard.type(name)
+    # click the file's own row: Enter takes the focused row, which may still be another
+    page.locator(f".quick-input-list .monaco-list-row:has-text('{name}')").first.click()
+    try:
+        page.wait_for_selector(f".tab.active:has-text('{name}')")
+        page.wait_for_selector(".monaco-editor.focused .view-lines")
+    except Exception:
+        page.screenshot(path=str(page.workspace.parent / f"failed-{name}.png"))
+        raise
+
+
+def go_to(page: Page, text: str, marker: str, delta: int = 0) -> tuple[int, int]:
+    """Puts the cursor on `marker` (+delta characters) in the active editor, whose file
+    text is `text`; returns the 1-based (line, column)."""
+    at = text.index(marker) + delta
+    line = text.count("\n", 0, at) + 1
+    col = at - (text.rfind("\n", 0, at) + 1) + 1
+    page.keyboard.press("Control+G")
+    page.keyboard.type(f"{line}:{col}")
+    page.keyboard.press("Enter")
+    page.wait_for_selector(f".statusbar-item:has-text('Ln {line}, Col {col}')")
+    return line, col
+
+
+def command(page: Page, title: str) -> None:
+    page.keyboard.press("Escape")
+    page.keyboard.press("F1")
+    page.wait_for_selector(".quick-input-widget:visible input")
+    page.keyboard.type(title)
+    page.locator(f".quick-input-list .monaco-list-row:has-text('{title}')").first.click()
+
+
+def editor_text(page: Page) -> str:
+    return page.inner_text(".monaco-editor.focused .view-lines").replace("\u00a0", " ")
+
+
+def toasts(page: Page, pattern: str) -> int:
+    return sum(1 for t in page.locator(".notifications-toasts .notification-toast").all_inner_texts()
+               if re.search(pattern, t))
+
+
+def results_frame(page: Page):
+    deadline = time.monotonic() + T / 1000
+    while time.monotonic() < deadline:
+        for frame in page.frames:
+            try:
+                if frame.query_selector("#grasps tbody tr"):
+                    return frame
+            except Exception:     # a frame that navigates away meanwhile
+                continue
+        time.sleep(0.2)
+    raise AssertionError("the results panel did not show a grasp table")
+
+
+def src(page: Page, rel: str) -> str:
+    return (page.workspace / rel).read_text()
+
+
+# ---- the tests, in the order a user works --------------------------------------------
+
+def test_the_server_starts_and_the_file_is_highlighted_and_checked(page):
+    open_file(page, "prototype.gddl")
+    page.wait_for_selector(".statusbar-item:has-text('GDDL') .codicon-check")
+    # TextMate and semantic tokens: the view lines carry several token colours
+    classes = page.eval_on_selector_all(".monaco-editor.focused .view-line span span",
+                                        "els => [...new Set(els.map(e => e.className))]")
+    assert len([c for c in classes if c.startswith("mtk")]) >= 4, classes
+    page.keyboard.press("Control+Shift+M")
+    problems = page.wait_for_selector(".markers-panel .monaco-list-row:has-text('cannot perform')")
+    assert "parallel_gripper" in problems.inner_text()
+    rows = page.locator(".markers-panel .monaco-list-row").all_inner_texts()
+    assert sum("cannot perform" in r for r in rows) == 1, rows
+    page.keyboard.press("Control+Shift+M")  # closes the panel again
+
+
+def test_hover_shows_the_si_value(page):
+    open_file(page, "geometry.gddl")
+    go_to(page, src(page, "spray_bottle/geometry.gddl"), "24.75 cm", 1)
+    page.keyboard.press("Control+K")
+    page.keyboard.press("Control+I")
+    hover = page.wait_for_selector(".monaco-hover:visible:has-text('0.2475 m')")
+    assert "length" in hover.inner_text()
+    page.keyboard.press("Escape")
+
+
+def test_completion_offers_the_bottles_links(page):
+    open_file(page, "object.gddl")
+    text = src(page, "spray_bottle/object.gddl")
+    go_to(page, text, "link: spray_bottle.base_link", len("link: spray_bottle.base_link"))
+    for _ in range(len("base_link")):
+        page.keyboard.press("Backspace")
+    page.keyboard.press("Control+Space")
+    page.wait_for_selector(".suggest-widget.visible .monaco-list-row:has-text('trigger_link')")
+    labels = page.locator(".suggest-widget.visible .monaco-list-row").all_inner_texts()
+    assert not any("sdh" in label for label in labels), labels
+    page.keyboard.type("trigger_li")
+    page.keyboard.press("Enter")
+    assert "link: spray_bottle.trigger_link\n" in editor_text(page) + "\n"
+    assert "spray_bottle.spray_bottle" not in editor_text(page)
+    page.keyboard.press("Control+Z")
+    page.keyboard.press("Control+Z")
+    command(page, "File: Revert File")
+
+
+def test_definition_jumps_into_the_urdf(page):
+    open_file(page, "task.gddl")
+    go_to(page, src(page, "spray_bottle/task.gddl"), "trigger_joint", 3)
+    page.keyboard.press("F12")
+    page.wait_for_selector(".tab.active:has-text('spray_bottle.urdf')")
+    urdf = src(page, "spray_bottle/urdf/spray_bottle.urdf").splitlines()
+    line = next(i for i, l in enumerate(urdf, 1) if '<joint name="trigger_joint"' in l)
+    page.wait_for_selector(f".statusbar-item:has-text('Ln {line},')")
+
+
+def test_rename_edits_every_file(page):
+    open_file(page, "affordances.gddl")
+    text = src(page, "spray_bottle/affordances.gddl")
+    name = re.search(r"^(\w+)\s*:\s*Affordance", text, re.M).group(1)
+    go_to(page, text, name, 1)
+    page.keyboard.press("F2")
+    page.wait_for_selector(".rename-box input")
+    page.keyboard.press("Control+A")
+    page.keyboard.type(name + "_renamed")
+    page.keyboard.press("Enter")
+    page.wait_for_selector(f".monaco-editor.focused .view-lines:has-text('{name}_renamed')")
+    open_file(page, "task.gddl")     # the task that requires the affordance, another file
+    go_to(page, src(page, "spray_bottle/task.gddl"), "required_affordances")
+    page.wait_for_selector(f".monaco-editor.focused .view-lines:has-text('{name}_renamed')")
+    page.keyboard.press("Control+Shift+M")
+    page.wait_for_selector(".markers-panel .monaco-list-row:has-text('cannot perform')")
+    rows = page.locator(".markers-panel .monaco-list-row").all_inner_texts()
+    assert sum("cannot perform" in r for r in rows) == 1 and not any("unresolved" in r for r in rows), rows
+    page.keyboard.press("Control+Shift+M")
+
+
+def test_plan_grasp_lens_progress_and_cancel(page):
+    open_file(page, "prototype.gddl")
+    page.locator(".codelens-decoration a:has-text('Plan grasp')").first.click()
+    page.wait_for_selector(f".statusbar-item:has-text('Plan grasp: {SPEC}')")
+    page.locator(".codelens-decoration a:has-text('Planning… (cancel)')").first.click()
+    page.wait_for_selector(".notifications-toasts .notification-toast:has-text('cancelled')")
+    time.sleep(1)   # a second toast (the server's own message) would show by now
+    assert toasts(page, "cancelled") == 1
+    page.keyboard.press("Control+Shift+P")   # dismiss the toast
+    page.keyboard.press("Escape")
+
+
+def test_results_panel_shows_the_grasps_in_3d_and_selects_rows(page):
+    vscode.write_settings(page.workspace, SHORT)
+    open_file(page, "prototype.gddl")
+    page.wait_for_selector(".codelens-decoration a:has-text('Plan grasp')", state="attached")
+    time.sleep(2)    # the new sample count reaches the server (didChangeConfiguration)
+    page.locator(".codelens-decoration a:has-text('Plan grasp')").first.click()
+    frame = results_frame(page)
+    assert frame.evaluate("""() => { const c = document.querySelector('#view canvas');
+        return !!c && !!(c.getContext('webgl2') || c.getContext('webgl')); }"""), "a WebGL context"
+    rows = frame.query_selector_all("#grasps tbody tr")
+    assert len(rows) >= 2
+    epsilon = frame.eval_on_selector_all("#grasps tbody tr", "rs => rs.map(r => r.cells[3].textContent)")
+    assert any(e not in ("—", "") for e in epsilon), epsilon
+    assert_one_screen(frame)           # beside the editor: half the window
+    rows[1].click()
+    frame.wait_for_selector("#grasps tbody tr.selected[data-index='1']")
+    frame.wait_for_selector("#criteria-title:has-text('Criteria of grasp 2')")
+    assert frame.query_selector_all("#criteria tbody tr")
+    command(page, "View: Toggle Maximize Editor Group")
+    time.sleep(1)   # the view draws the new grasp at its new size
+    assert_one_screen(frame)           # the whole window: view beside the tables
+    folder = vscode.REPO / "docs" / "images" if os.environ.get("GDDL_SCREENSHOTS") == "1" else page.workspace.parent
+    shot = folder / "vscode_results.png"
+    page.screenshot(path=str(shot))
+    assert shot.stat().st_size > 10_000
+
+
+def assert_one_screen(frame) -> None:
+    """The 3D view, the grasp list and the selected grasp's criteria all show, each at
+    least 60 px high, none below the panel's bottom (1280x800 window)."""
+    got = frame.evaluate("""() => ({ h: window.innerHeight, w: window.innerWidth,
+        boxes: ['view', 'grasps-box', 'details'].map(id => {
+          const r = document.getElementById(id).getBoundingClientRect(); return [r.top, r.bottom, r.height]; }) })""")
+    for top, bottom, height in got["boxes"]:
+        assert height >= 60 and top >= 0 and bottom <= got["h"] + 1, got
