@@ -22,6 +22,7 @@ from gddl_lang.diagnostics import ERROR
 from ..convert import path_to_uri, uri_to_path
 
 COMMAND = "gddl.planGrasp"
+CANCEL = "gddl.cancelPlan"
 KILL_GRACE = 0.3      # seconds between SIGTERM and SIGKILL of a cancelled plan
 
 
@@ -31,6 +32,7 @@ class Run:
     process: asyncio.subprocess.Process | None = None
     cancelled: bool = False
     events: list = field(default_factory=list)
+    stop: asyncio.Future = field(default_factory=asyncio.Future)   # set by gddl.cancelPlan
 
 
 def register(server) -> None:
@@ -55,8 +57,11 @@ def register(server) -> None:
         path = uri_to_path(params.text_document.uri)
         lenses = []
         for spec in specs_in(path):
-            title = "Planning…" if spec.qname in server.plans else "Plan grasp"
-            lenses.append(lsp.CodeLens(range=server.range(spec.name_span), command=command_for(path, spec, title)))
+            if spec.qname in server.plans:     # while it runs, the lens cancels it
+                command = lsp.Command(title="Planning… (cancel)", command=CANCEL, arguments=[{"name": spec.qname}])
+            else:
+                command = command_for(path, spec)
+            lenses.append(lsp.CodeLens(range=server.range(spec.name_span), command=command))
         return lenses
 
     def plan_actions(path: str, params: lsp.CodeActionParams) -> list:
@@ -80,15 +85,38 @@ def register(server) -> None:
             server.log_error(f"{COMMAND} failed: {type(err).__name__}: {err}")
             return {"status": "failed", "message": str(err), "result": None}
 
+    @server.command(CANCEL)
+    def cancel_plan(*args):
+        """Stops the running plan of `{name}` (every running plan without a name): for
+        clients whose progress UI has no cancel button (VS Code's status bar, Neovim)."""
+        arg = args[0] if args and isinstance(args[0], dict) else {}
+        name = arg.get("name") if isinstance(arg.get("name"), str) else None
+        stopped = []
+        for qname, run in list(server.plans.items()):
+            if name is None or name in (qname, qname.rsplit(".", 1)[-1]):
+                if not run.stop.done():
+                    run.stop.set_result(True)
+                stopped.append(qname)
+        return {"cancelled": stopped}
 
-def outcome(server, status: str, message: str, result: str | None = None, level=lsp.MessageType.Info) -> dict:
-    server.window_show_message(lsp.ShowMessageParams(type=level, message=message))
-    return {"status": status, "message": message, "result": result}
+
+def outcome(server, status: str, message: str, result: str | None = None, level=lsp.MessageType.Info,
+            reason: str | None = None) -> dict:
+    """The command's answer; also a message to the user unless the client shows answers
+    itself (`plan.showMessages: false`, as the VS Code extension says: one toast, not two).
+    `reason` says why a plan was refused: "errors", "running", "unknown" or "invalid"."""
+    if server.settings.show_messages:
+        server.window_show_message(lsp.ShowMessageParams(type=level, message=message))
+    answer = {"status": status, "message": message, "result": result}
+    if reason is not None:
+        answer["reason"] = reason
+    return answer
 
 
 async def run_plan(server, arg) -> dict:
     if not isinstance(arg, dict) or not isinstance(arg.get("name"), str):
-        return outcome(server, "refused", f"{COMMAND} needs {{uri, name}}", level=lsp.MessageType.Error)
+        return outcome(server, "refused", f"{COMMAND} needs {{uri, name}}", level=lsp.MessageType.Error,
+                       reason="invalid")
     await server._wait_ready()
     server.flush()
     analysis = server.analysis
@@ -96,16 +124,17 @@ async def run_plan(server, arg) -> dict:
     spec = _find(analysis, arg["name"], path)
     if spec is None:
         return outcome(server, "refused", f"no GraspSpecification '{arg['name']}' in the workspace",
-                       level=lsp.MessageType.Warning)
+                       level=lsp.MessageType.Warning, reason="unknown")
     path = spec.span.path
     errors = _errors(analysis, spec)
     if errors:
         first = errors[0]
         where = f"{Path(first.span.path).name}:{first.span.line + 1}"
         return outcome(server, "refused", f"'{spec.name}' has {len(errors)} error(s) to fix before planning; "
-                       f"first: {where}: {first.message}", level=lsp.MessageType.Warning)
+                       f"first: {where}: {first.message}", level=lsp.MessageType.Warning, reason="errors")
     if spec.qname in server.plans:
-        return outcome(server, "refused", f"a plan of '{spec.name}' is already running", level=lsp.MessageType.Warning)
+        return outcome(server, "refused", f"a plan of '{spec.name}' is already running",
+                       level=lsp.MessageType.Warning, reason="running")
     samples = max(1, _int(arg.get("samples"), server.settings.samples))
     seed = max(0, _int(arg.get("seed"), server.settings.seed))
     folder = results_folder(server, path)
@@ -121,7 +150,8 @@ async def run_plan(server, arg) -> dict:
             server.work_done_progress.begin(token, lsp.WorkDoneProgressBegin(
                 title=f"Plan grasp: {spec.name}", message=f"{samples} samples", percentage=0, cancellable=True))
         done = await _execute(server, run, token if progress else None, {
-            "roots": server.roots or [str(Path(path).parent)], "overlays": _overlays(server), "spec": spec.qname,
+            "roots": server.roots or [str(Path(path).parent)], "files": _files(server),
+            "overlays": _overlays(server), "spec": spec.qname,
             "samples": samples, "seed": seed, "out": str(out), "report": str(report),
             "settings": dict(server.settings.planner)})
     finally:
@@ -143,8 +173,8 @@ async def _execute(server, run: Run, token, request: dict) -> dict | None:
         last = None
         while True:
             reader = asyncio.ensure_future(run.process.stdout.readline())
-            finished, _ = await asyncio.wait({reader, cancel}, return_when=asyncio.FIRST_COMPLETED)
-            if cancel in finished or reader not in finished:
+            finished, _ = await asyncio.wait({reader, cancel, run.stop}, return_when=asyncio.FIRST_COMPLETED)
+            if reader not in finished or cancel in finished or run.stop in finished:
                 reader.cancel()
                 run.cancelled = True
                 await _kill(run.process)
@@ -209,7 +239,7 @@ def _finish(server, spec, run: Run, done: dict | None, token) -> dict:
     if kind == "refused":
         end("refused")
         return outcome(server, "refused", f"'{spec.name}' cannot be planned: {done.get('message')}",
-                       level=lsp.MessageType.Warning)
+                       level=lsp.MessageType.Warning, reason="errors" if done.get("diagnostics") else "problem")
     end("failed")
     message = (done or {}).get("message") or "the planner stopped without a result"
     return outcome(server, "failed", f"planning '{spec.name}' failed: {message}", level=lsp.MessageType.Error)
@@ -272,6 +302,12 @@ def _find(analysis, name: str, path: str | None) -> m.SpecificationDecl | None:
 def _errors(analysis, spec) -> list:
     from planner.problem import specification_errors
     return [d for d in specification_errors(analysis, spec) if d.severity == ERROR]
+
+
+def _files(server) -> list[str]:
+    """The workspace's files as the server analyses them (its exclusions applied, open
+    documents outside it included): the job analyses exactly these."""
+    return server.project.paths()
 
 
 def _overlays(server) -> dict[str, str]:

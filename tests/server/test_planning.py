@@ -120,6 +120,33 @@ async def test_cancel_stops_the_planner_within_a_second_and_hover_answers_meanwh
     assert result["status"] == "cancelled"
 
 
+async def test_the_planning_lens_and_gddl_cancel_plan_stop_it(client, workspace_dir):
+    # For clients whose progress has no cancel button (VS Code's status bar, Neovim).
+    before = set(client.progress_reports)
+    task = asyncio.ensure_future(client.workspace_execute_command_async(plan_args(workspace_dir, SPEC, 5000)))
+    deadline = time.monotonic() + 60
+    while not (set(client.progress_reports) - before):
+        assert time.monotonic() < deadline, "no progress"
+        await client.wait_for_notification(lsp.PROGRESS)
+    path = workspace_dir / "spray_bottle" / "prototype.gddl"
+    lenses = await client.text_document_code_lens_async(lsp.CodeLensParams(
+        text_document=lsp.TextDocumentIdentifier(uri=path.as_uri())))
+    running = [lens.command for lens in lenses if lens.command.arguments[0]["name"].endswith(SPEC)]
+    assert [(c.title, c.command) for c in running] == [("Planning… (cancel)", "gddl.cancelPlan")]
+    cancelled_at = time.monotonic()
+    answer = await client.workspace_execute_command_async(lsp.ExecuteCommandParams(
+        command=running[0].command, arguments=running[0].arguments))
+    assert answer["cancelled"] == [SPEC]
+    while job_pids():
+        assert time.monotonic() - cancelled_at < 1.0, "the planner process is still running"
+        await asyncio.sleep(0.02)
+    result = await asyncio.wait_for(task, 10)
+    assert result["status"] == "cancelled"
+    nothing = await client.workspace_execute_command_async(lsp.ExecuteCommandParams(
+        command="gddl.cancelPlan", arguments=[{}]))
+    assert nothing["cancelled"] == []
+
+
 async def test_a_saved_result_shows_after_a_restart(workspace_dir):
     # A new server on the same folder finds the result the plan above wrote.
     from pytest_lsp import ClientServerConfig
@@ -132,6 +159,43 @@ async def test_a_saved_result_shows_after_a_restart(workspace_dir):
         uri = (workspace_dir / "spray_bottle" / "prototype.gddl").as_uri()
         diags = await wait_for_diagnostics(client, uri, lambda ds: any(d.code == "plan-result" for d in ds))
         assert "last plan" in next(d for d in diags if d.code == "plan-result").message
+    finally:
+        await client.shutdown_session()
+        await client.stop()
+
+
+async def test_the_job_plans_the_workspace_the_server_sees(tmp_path):
+    # The broken test cases, which redeclare the example's names, left out by the client's `exclude`
+    # and by `.gddlignore`: the server shows one error; the plan job must not see them.
+    import shutil
+
+    from pytest_lsp import ClientServerConfig
+
+    from .conftest import SERVER, capabilities, copy_examples
+    ws = copy_examples(tmp_path).resolve()
+    cases = Path(__file__).resolve().parents[1] / "cases" / "checks"
+    shutil.copytree(cases, ws / "tests" / "cases")
+    shutil.copytree(cases, ws / "generated")
+    (ws / ".gddlignore").write_text("generated/\n")
+    client = await ClientServerConfig(server_command=SERVER).start()
+    try:
+        client.feature(lsp.CLIENT_REGISTER_CAPABILITY)(lambda params: None)
+        client.feature(lsp.WORKSPACE_CODE_LENS_REFRESH)(lambda params: None)
+        await client.initialize_session(lsp.InitializeParams(
+            capabilities=capabilities(), root_uri=ws.as_uri(),
+            workspace_folders=[lsp.WorkspaceFolder(uri=ws.as_uri(), name="ws")],
+            initialization_options={"exclude": ["/tests/**"], "plan": {"showMessages": False}}))
+        uri = (ws / "spray_bottle" / "prototype.gddl").as_uri()
+        await wait_for_diagnostics(client, uri, lambda ds: len(ds) > 0)
+        assert not any("tests/cases" in u or "generated" in u for u in client.diagnostics)
+        shown = len(client.messages)
+        result = await client.workspace_execute_command_async(plan_args(ws, SPEC, 2))
+        assert result["status"] == "done", result
+        # the client shows outcomes itself: no second toast from the server
+        refused = await client.workspace_execute_command_async(plan_args(ws, "gripper_spray_with_spray_bottle", 2))
+        assert refused["status"] == "refused" and refused["reason"] == "errors"
+        assert "1 error(s)" in refused["message"]
+        assert len(client.messages) == shown
     finally:
         await client.shutdown_session()
         await client.stop()
