@@ -166,6 +166,6 @@ def test_mesh_links_become_bvh_models(tmp_path):
     assert part.center == pytest.approx((0, 0, 0.1), abs=1e-6)
     assert part.radius == pytest.approx(0.02, rel=1e-3)             # scale 2 applied
     placed = col.collision_object(part.geometry, part.origin)
-    assert col.collide(probe((0, 0, 0.1 + 0.0195)), placed) is False  # a mesh is a surface ...
+    assert col.collide(probe((0, 0, 0.1 + 0.0195)), placed) is True   # a mesh is a solid ...
     assert col.collide(probe((0, 0, 0.1 + 0.0195), 0.002), placed)    # ... touched from outside
     assert not col.collide(probe((0, 0, 0.125), 0.002), placed)
