@@ -7,6 +7,9 @@
  */
 
 export type TraceLevel = 'off' | 'messages' | 'verbose';
+export type ContactModel = 'frictionless' | 'point' | 'soft';
+const CONTACT_MODELS: readonly ContactModel[] = ['frictionless', 'point', 'soft'];
+const LENGTH = /^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*[A-Za-z_][\w.^-]*\s*$/;
 
 /** The normalized `gddl` section, the same nested shape as in settings.json. */
 export interface GddlSettings {
@@ -22,6 +25,12 @@ export interface GddlSettings {
     samples: number;
     /** Seed of the planner's samplers, an integer >= 0. */
     seed: number;
+    /** Planner settings, present only when set; lengths as GDDL quantities ("0.2mm"). */
+    contactThreshold?: string;
+    closingTolerance?: string;
+    sweepStep?: string;
+    coneEdges?: number;
+    contactModel?: ContactModel;
   };
   diagnostics: {
     /** Delay after the last edit before re-analysis, in milliseconds (integer >= 0). */
@@ -50,6 +59,7 @@ const LIMITS = {
   samples: { min: 1, max: 100_000 },
   seed: { min: 0, max: Number.MAX_SAFE_INTEGER },
   debounceMs: { min: 0, max: 10_000 },
+  coneEdges: { min: 3, max: 64 },
 } as const;
 
 const TRACE_LEVELS: readonly TraceLevel[] = ['off', 'messages', 'verbose'];
@@ -174,6 +184,33 @@ function parseExclude(value: unknown, problems: string[]): string[] {
   return patterns;
 }
 
+/**
+ * The planner settings (`gddl.plan.contactThreshold` ...): only those set, each checked
+ * for its form here (a length is a number and a unit); the server checks the values.
+ */
+function parsePlanner(get: SettingGetter, problems: string[]): Partial<GddlSettings['plan']> {
+  const out: Partial<GddlSettings['plan']> = {};
+  for (const key of ['contactThreshold', 'closingTolerance', 'sweepStep'] as const) {
+    const value = get(`plan.${key}`);
+    if (value === undefined || value === null || value === '') continue;
+    if (typeof value === 'string' && LENGTH.test(value)) out[key] = value.trim();
+    else problems.push(`gddl.plan.${key} must be a length such as "0.2mm"; using the planner's default.`);
+  }
+  const edges = get('plan.coneEdges');
+  if (edges !== undefined && edges !== null) {
+    out.coneEdges = parseInteger('plan.coneEdges', edges, 8, LIMITS.coneEdges, problems);
+  }
+  const model = get('plan.contactModel');
+  if (model !== undefined && model !== null && model !== '') {
+    if (typeof model === 'string' && (CONTACT_MODELS as readonly string[]).includes(model)) {
+      out.contactModel = model as ContactModel;
+    } else {
+      problems.push(`gddl.plan.contactModel must be one of ${CONTACT_MODELS.join(', ')}; using the planner's default.`);
+    }
+  }
+  return out;
+}
+
 /** Builds validated settings from a getter over the `gddl` section. */
 export function readSettings(get: SettingGetter): ReadResult {
   const problems: string[] = [];
@@ -186,6 +223,7 @@ export function readSettings(get: SettingGetter): ReadResult {
     plan: {
       samples: parseInteger('plan.samples', get('plan.samples'), d.plan.samples, LIMITS.samples, problems),
       seed: parseInteger('plan.seed', get('plan.seed'), d.plan.seed, LIMITS.seed, problems),
+      ...parsePlanner(get, problems),
     },
     diagnostics: {
       debounceMs: parseInteger(

@@ -44,10 +44,18 @@ describe('package.json', () => {
     const keys = [
       'server.command', 'server.pythonPath', 'trace.server', 'plan.samples', 'plan.seed', 'diagnostics.debounceMs', 'exclude',
     ];
-    assert.deepEqual(Object.keys(props).sort(), keys.map((k) => `gddl.${k}`).sort());
+    const plannerKeys = ['plan.contactThreshold', 'plan.closingTolerance', 'plan.sweepStep', 'plan.coneEdges', 'plan.contactModel'];
+    assert.deepEqual(Object.keys(props).sort(), [...keys, ...plannerKeys].map((k) => `gddl.${k}`).sort());
     for (const k of keys) {
       assert.deepEqual(props[`gddl.${k}`].default, lookup(DEFAULT_SETTINGS, k), `default of gddl.${k}`);
       assert.ok(props[`gddl.${k}`].description || props[`gddl.${k}`].markdownDescription, `gddl.${k} is documented`);
+    }
+    // the planner settings are unset by default (the server's defaults apply)
+    const planner = ['plan.contactThreshold', 'plan.closingTolerance', 'plan.sweepStep', 'plan.coneEdges', 'plan.contactModel'];
+    for (const k of planner) {
+      assert.ok(props[`gddl.${k}`], `gddl.${k} is declared`);
+      assert.ok([null, ''].includes(props[`gddl.${k}`].default), `gddl.${k} defaults to unset`);
+      assert.equal(lookup(DEFAULT_SETTINGS, k), undefined);
     }
     assert.equal(props['gddl.plan.samples'].default, 200);
     assert.equal(props['gddl.plan.seed'].default, 0);

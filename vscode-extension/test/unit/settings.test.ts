@@ -220,3 +220,23 @@ describe('what the server receives', () => {
     assert.equal(affectsServerProcess((s) => s === 'gddl.plan'), false);
   });
 });
+
+describe('planner settings', () => {
+  it('passes set planner settings through and leaves unset ones out', () => {
+    const { settings, problems } = readSettings(
+      getterOf({ 'plan.contactThreshold': ' 0.3mm ', 'plan.coneEdges': 12, 'plan.contactModel': 'soft', 'plan.sweepStep': '' }),
+    );
+    assert.deepEqual(settings.plan, { samples: 200, seed: 0, contactThreshold: '0.3mm', coneEdges: 12, contactModel: 'soft' });
+    assert.deepEqual(problems, []);
+  });
+
+  it('refuses malformed planner settings with a reason', () => {
+    const { settings, problems } = readSettings(
+      getterOf({ 'plan.contactThreshold': '0.3', 'plan.closingTolerance': 5, 'plan.contactModel': 'sticky', 'plan.coneEdges': 1 }),
+    );
+    assert.deepEqual(settings.plan, { samples: 200, seed: 0, coneEdges: 3 });
+    assert.equal(problems.length, 4);
+    assert.ok(problems.some((p) => p.includes('gddl.plan.contactThreshold')));
+    assert.ok(problems.some((p) => p.includes('gddl.plan.contactModel')));
+  });
+});
