@@ -37,6 +37,7 @@ from planner.problem import PlacedPart, Region
 from planner.result import Contact
 
 
+REGION_BAND = 1e-4               # m: a region's points lie within this of its closest gap
 MIN_GAP = 1e-6                   # m: nearest points closer than this give no direction
 EDGE_REACH = 2 * SURFACE_SPACING    # m: an edge point takes the normal of a smooth candidate this near
 
@@ -124,6 +125,12 @@ class ContactFinder:
         if near.point_b is not None:
             gaps[0] = min(gaps[0], near.distance)
         keep = (gaps <= threshold) & (np.linalg.norm(normals, axis=1) > 0.5)   # no degenerate faces
+        if not keep.any():
+            return []
+        # The region is where the surfaces conform within REGION_BAND of the closest gap
+        # (and within the threshold), so that it does not grow with a larger threshold.
+        band = min(threshold, float(gaps[keep].min()) + REGION_BAND)
+        keep &= gaps <= band
         points, normals, gaps = points[keep], normals[keep], gaps[keep]
         approach = None           # the closest-approach direction, hand to object
         if near.point_a is not None and near.distance > MIN_GAP:
@@ -133,9 +140,7 @@ class ContactFinder:
                                                 placed.obj, max_contacts=1)
             approach = touching.normals[0] if len(touching.normals) else None
         normals = _edge_normals(points, normals, sharp[keep], -hand.inward_normals[keep], approach)
-        if len(points) == 0:
-            return []
-        chosen, kind = region_vertices(points, gaps, threshold, SURFACE_SPACING)
+        chosen, kind = region_vertices(points, gaps, band, SURFACE_SPACING)
         link = sim.parts[i].link
         return [Contact(points[j], normals[j], link, placed.part.link, self._regions_of(points[j], placed.part.link),
                         gap=float(gaps[j]), patch=patch, kind=kind) for j in chosen]
