@@ -87,8 +87,9 @@ def _polygon(flat: np.ndarray, gaps: np.ndarray) -> np.ndarray:
         return np.array([int(np.argmin(along)), int(np.argmax(along))])
     area = _polygon_area(flat[order])
     while len(order) > 3:   # drop the vertex whose removal loses the least area, while it is small
-        loss = [_triangle_area(flat[order[i - 1]], flat[order[i]], flat[order[(i + 1) % len(order)]])
-                for i in range(len(order))]
+        v = flat[order]
+        a, b, c = np.roll(v, 1, axis=0), v, np.roll(v, -1, axis=0)
+        loss = 0.5 * np.abs((b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0]))
         worst = int(np.argmin(loss))
         if len(order) <= MAX_VERTICES and loss[worst] > SLIVER * area:
             break
@@ -101,5 +102,3 @@ def _polygon_area(v: np.ndarray) -> float:
     return 0.5 * abs(float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))))
 
 
-def _triangle_area(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> float:
-    return 0.5 * abs(float((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])))

@@ -166,12 +166,16 @@ class ContactFinder:
         own = own[point_distance(hand_part.kind, hand_part.dimensions, link_pose @ hand_part.origin, own,
                                  center, hand_part.radius) <= threshold]
         first = [near.point_b] if near.point_b is not None else []
-        projected = cg.primitive_surface(part.kind, part.dimensions, placed.pose, samples).points
-        points = np.vstack(first + [projected, own])
-        if not first:                  # touching at 0: the closest candidate first
+        # the projections' normals are the object's (at smooth points; edges are redone)
+        projected = cg.primitive_surface(part.kind, part.dimensions, placed.pose, samples)
+        others = np.vstack(first + [own]) if first or len(own) else np.zeros((0, 3))
+        own_normals = cg.primitive_surface(part.kind, part.dimensions, placed.pose, others).inward_normals
+        points = np.vstack([others[:len(first)], projected.points, others[len(first):]])
+        normals = np.vstack([own_normals[:len(first)], projected.inward_normals, own_normals[len(first):]])
+        if not first and len(points):  # touching at 0: the closest candidate first
             d = np.abs(self._hand_query(i, link_pose, points).signed_distances)
-            points = points[np.r_[int(np.argmin(d)), np.delete(np.arange(len(d)), int(np.argmin(d)))]]
-        normals = cg.primitive_surface(part.kind, part.dimensions, placed.pose, points).inward_normals
+            order = np.r_[int(np.argmin(d)), np.delete(np.arange(len(d)), int(np.argmin(d)))]
+            points, normals = points[order], normals[order]
         return points, normals, cg.on_edge(part.kind, part.dimensions, placed.pose, points)
 
     def _object_samples(self, k: int, centers: np.ndarray, radius: float) -> np.ndarray:
@@ -187,9 +191,10 @@ class ContactFinder:
         world, tree = self._trees[k]
         if len(centers) == 0:
             return np.zeros((0, 3))
-        near = tree.query_ball_point(centers, radius)
-        index = np.unique(np.concatenate([np.asarray(n, dtype=int) for n in near]))
-        return world[index].reshape(-1, 3)
+        # one ball around the centres' box; the caller keeps what is near the hand
+        lo, hi = centers.min(axis=0), centers.max(axis=0)
+        index = tree.query_ball_point(0.5 * (lo + hi), 0.5 * float(np.linalg.norm(hi - lo)) + radius)
+        return world[np.asarray(index, dtype=int)].reshape(-1, 3)
 
     def _mesh_candidates(self, i: int, link_pose: np.ndarray, k: int,
                          near: col.NearestPoints) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
