@@ -16,6 +16,7 @@ from typing import Callable, Iterable, Iterator, Mapping, Sequence, TypeVar
 from . import model as m
 from .binder import Symbol, SymbolIndex
 from .diagnostics import ERROR, Diagnostic
+from .paths import MAX_SOURCE_BYTES, PathPolicy, Refused, read_text
 from .source import FileSyntax, parse_file
 from .span import Span
 
@@ -73,16 +74,17 @@ class Analysis:
         return [d for d in self.diagnostics if d.severity == ERROR]
 
 
-def discover(roots: Sequence[str | os.PathLike]) -> list[str]:
-    """All .gddl files under the roots (files are taken as they are), sorted."""
+def discover(roots: Sequence[str | os.PathLike], policy: PathPolicy | None = None) -> list[str]:
+    """All .gddl files under the roots (files are taken as they are), sorted; a symlinked
+    file that resolves outside `policy`'s roots is left out."""
     found = set()
     for root in roots:
         p = Path(root)
         if p.is_dir():
             found.update(str(f.resolve()) for f in p.rglob("*.gddl") if f.is_file())
-        elif p.suffix == ".gddl" or p.is_file():
+        elif p.suffix == ".gddl" or p.exists():
             found.add(str(p.resolve()))
-    return sorted(found)
+    return sorted(f for f in found if policy is None or policy.inside(f))
 
 
 @lru_cache(maxsize=1)
@@ -119,6 +121,13 @@ def guarded(where: str, path: str, out: list[Diagnostic], fn: Callable[[], Itera
         out.append(internal_error(where, path, err))
 
 
+def read_source(path: str) -> str:
+    """A .gddl file's text: a regular file of at most 16 MB in UTF-8 (a BOM dropped) with
+    CR-only line ends read as LF, as the formatter and the server read it. Raises Refused."""
+    text = read_text(path, MAX_SOURCE_BYTES, "file")
+    return text.replace("\r\n", "\n").replace("\r", "\n") if "\r" in text else text
+
+
 def parse_sources(paths: Sequence[str], overlays: Mapping[str, str] | None = None,
                   cache: dict | None = None) -> tuple[list[FileSyntax], list[Diagnostic]]:
     """Read and parse files; `overlays` are unsaved editor texts by path; `cache` maps
@@ -128,9 +137,9 @@ def parse_sources(paths: Sequence[str], overlays: Mapping[str, str] | None = Non
         text = (overlays or {}).get(path)
         if text is None:
             try:
-                text = Path(path).read_text(encoding="utf-8")
-            except (OSError, UnicodeDecodeError) as err:
-                diags.append(Diagnostic("syntax-error", f"cannot read '{path}': {err}", Span(path, 0, 0, 0, 0, 0, 0)))
+                text = read_source(path)
+            except Refused as err:
+                diags.append(Diagnostic("syntax-error", str(err), Span(path, 0, 0, 0, 0, 0, 0)))
                 continue
         key = (path, text)
         fs = cache.get(key) if cache is not None else None
@@ -155,13 +164,14 @@ def analyze(roots: Sequence[str | os.PathLike] = (), overlays: Mapping[str, str]
     from .workspace import Workspace
     t0 = time.perf_counter()
     diags: list[Diagnostic] = []
+    policy = PathPolicy.for_workspace([*roots, *(overlays or {})])
     if files is None:
-        paths = sorted(set(discover(roots)) | set(overlays or {}))
+        paths = sorted(set(discover(roots, policy)) | set(overlays or {}))
         parsed, diags = parse_sources(paths, overlays, cache)
     else:
         parsed = list(files)
     t1 = time.perf_counter()
-    workspace = Workspace(run_checks=run_checks)
+    workspace = Workspace(run_checks=run_checks, policy=policy)
     result = workspace.update({f.path: f for f in parsed if f.path != STDLIB_PATH}).analysis
     timings = dict(result.timings)
     timings["parse"], timings["total"] = t1 - t0, timings["total"] + t1 - t0

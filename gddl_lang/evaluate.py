@@ -2,6 +2,7 @@
 dimension checks of each quantity's position."""
 from __future__ import annotations
 
+import math
 from typing import Callable, Iterable
 
 from . import model as m
@@ -54,7 +55,13 @@ class UnitEvaluator:
             inner = self.unit(base) if base is not None else None
             if inner is None or decl.scale is None:
                 return None
-            return inner[0] * decl.scale, inner[1]
+            factor = inner[0] * decl.scale
+            if not (math.isfinite(factor) and factor > 0):
+                self.diagnostics.append(Diagnostic(
+                    "invalid-value", f"unit '{decl.name}' is {factor:g} in SI units: its scale times the "
+                    "scales of its base units must be a finite number above 0", decl.name_span))
+                return None
+            return factor, inner[1]
         return None
 
     def factor(self, q: m.Quantity) -> tuple[float, u.Dim] | None:
@@ -82,6 +89,12 @@ def evaluate(quantities: Iterable[m.Quantity], evaluator: UnitEvaluator,
         if result is None:
             continue
         magnitude, dim = result
+        if not math.isfinite(magnitude):
+            if math.isfinite(q.value):      # an infinite literal is reported where it is read
+                diagnostics.append(Diagnostic(
+                    "invalid-value", f"'{q.value:g} {q.unit_text}' is too large: in SI units it is not a "
+                    "finite number", q.span))
+            continue
         values[q] = u.si_quantity(magnitude, dim)
         if q.expect and dim not in tuple(u.DIMENSION_CLASSES[e] for e in q.expect):
             expected = " or ".join(u.describe(u.DIMENSION_CLASSES[e]) for e in q.expect)

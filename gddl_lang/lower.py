@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from . import literals
 from . import model as m
 from .diagnostics import Diagnostic
 from .span import LineIndex, Span
@@ -76,6 +77,13 @@ class Lowerer:
     def error(self, code: str, message: str, span: Span) -> None:
         self.out.diagnostics.append(Diagnostic(code, message, span))
 
+    def number(self, text: str, span: Span) -> float:
+        """A NUM literal's value; an infinite or underflowing one is an invalid-value."""
+        value, problem = literals.number(text)
+        if problem:
+            self.error("invalid-value", problem, span)
+        return value
+
     def one(self, obj, attr: str, owner: str, span: Span, required: bool = False):
         """The single value of member `attr`: reports repeats and (if required) absence."""
         value = getattr(obj, attr, None)
@@ -112,7 +120,8 @@ class Lowerer:
             m.UnitFactor(span=self.span(f), power=int(f.power) if f.power not in (None, "") else 1,
                          symbol=self._unit_ref(f))
             for f in obj.factors)
-        q = m.Quantity(span=self.span(obj), value=float(obj.value), factors=factors, expect=expect)
+        q = m.Quantity(span=self.span(obj), value=self.number(obj.value, self.span(obj)), factors=factors,
+                       expect=expect)
         self.out.quantities.append(q)
         return q
 
@@ -158,8 +167,12 @@ class Lowerer:
         cls = type(item).__name__
         if cls == "Import":
             span = self.span(item)
-            if item.path:
-                self.out.imports.append(m.Import(span=span, path=item.path))
+            if item.target is None:          # `import "…"`: the empty `import ""` too
+                problem = _import_path_problem(item.path)
+                if problem:
+                    self.error("import-not-found", problem, span)
+                else:
+                    self.out.imports.append(m.Import(span=span, path=item.path))
             else:
                 self.out.imports.append(m.Import(span=span, target=item.target.name,
                                                  target_span=self.span(item.target)))
@@ -210,7 +223,19 @@ class Lowerer:
         return m.ScaledUnitDecl(**c, unit_name=self.one(b, "unit_name", owner, c["name_span"]),
                                 doc=self.one(b, "documentation", owner, c["name_span"]),
                                 base=self.ref(self.one(b, "base", owner, c["name_span"], True), UNIT),
-                                scale=float(scale) if scale is not None else None)
+                                scale=self._scale(scale, c["name_span"]))
+
+    def _scale(self, text: str | None, span: Span) -> float | None:
+        """A ScaledUnit's scale: a finite number above 0 (a scale of 0 or -3 is no unit)."""
+        if text is None:
+            return None
+        value, problem = literals.number(text)
+        if problem is None and value <= 0:
+            problem = f"a ScaledUnit's scale must be above 0, got {text}"
+        if problem:
+            self.error("invalid-value", problem, span)
+            return None
+        return value
 
     # ---- geometry --------------------------------------------------------------------
     def b_Point(self, b, c, owner):
@@ -228,7 +253,7 @@ class Lowerer:
     def b_Pose(self, b, c, owner):
         if type(b.orientation).__name__ == "Quaternion":
             q = b.orientation
-            orientation = m.QuaternionValue(span=self.span(q), values=tuple(float(v) for v in q.values))
+            orientation = m.QuaternionValue(span=self.span(q), values=tuple(self.number(v, self.span(q)) for v in q.values))
             if len(q.values) != 4:
                 self.error("invalid-value", f"Quaternion takes 4 numbers (w, x, y, z), not {len(q.values)}",
                            self.span(q))
@@ -557,3 +582,12 @@ def lower(tx_model, path: str, index: LineIndex, base: int, out: Lowered, namesp
     lowerer = Lowerer(path, index, base, out)
     lowerer.namespace = namespace
     lowerer.model(tx_model)
+
+
+def _import_path_problem(path: str | None) -> str | None:
+    """Why an import's file path cannot name a file (empty, a NUL or a line break in it)."""
+    if not path or not path.strip():
+        return 'the import path is empty: write the file to import, e.g. import "robots/mug.urdf"'
+    if "\0" in path or "\n" in path or "\r" in path:
+        return "the import path contains a NUL character or a line break"
+    return None

@@ -17,6 +17,7 @@ import numpy as np
 from lxml import etree
 
 from .model import UrdfGeometry, UrdfJoint, UrdfLink, UrdfRobot
+from .paths import MAX_SOURCE_BYTES, Refused, read_bytes
 from .span import Span
 
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
@@ -48,15 +49,17 @@ def load(path: str) -> UrdfResult:
 @lru_cache(maxsize=64)
 def _load(path: str, mtime: int, size: int) -> UrdfResult:
     try:
-        data = Path(path).read_bytes()
-    except OSError as err:
-        return UrdfResult(path, None, (UrdfProblem("urdf-not-found", f"cannot read '{path}': {err.strerror}", None),))
+        data = read_bytes(path, MAX_SOURCE_BYTES, "URDF file")   # regular files only, size-capped
+    except Refused as err:
+        return UrdfResult(path, None, (UrdfProblem("urdf-not-found", str(err), None),))
     try:
         root = etree.fromstring(data, etree.XMLParser(recover=False, remove_comments=True))
     except etree.XMLSyntaxError as err:
         line = err.lineno if err.lineno else None
         return UrdfResult(path, None, (UrdfProblem("urdf-invalid", f"not well-formed XML: {err.msg}", line),))
     problems = _check_structure(root, Path(path))
+    from .urdf_values import value_problems     # numbers finite and in range
+    problems += value_problems(root)
     if any(p.code == "urdf-invalid" for p in problems):
         return UrdfResult(path, None, tuple(problems))
     try:

@@ -23,6 +23,8 @@ from .diagnostics import Diagnostic, Related
 from .evaluate import UnitEvaluator, evaluate
 from .source import FileSyntax, parse_file
 from .span import Span
+from .meshes import mesh_problems
+from .paths import PathPolicy, Refused
 from .urdf import load as load_urdf
 
 RANK_STDLIB, RANK_GDDL, RANK_URDF = 0, 1, 2
@@ -87,9 +89,10 @@ class Workspace:
     """Files by path (the standard library included), their analysis, and the
     dependency graph between them. Not thread-safe: one owner calls `update`."""
 
-    def __init__(self, run_checks: bool = True) -> None:
+    def __init__(self, run_checks: bool = True, policy: PathPolicy | None = None) -> None:
         from .analysis import STDLIB_PATH, stdlib
         self.run_checks = run_checks
+        self.policy = policy or PathPolicy()       # where imports and meshes may be read from
         self.stdlib_path = STDLIB_PATH
         self.index = SymbolIndex()
         self.files: dict[str, _FileState] = {}
@@ -191,7 +194,7 @@ class Workspace:
                 continue
             urdfs = []
             for imp in st.syntax.imports:
-                if imp.path is None:
+                if imp.path is None or not self.policy.inside(Path(path).parent / imp.path):
                     continue
                 urdf_path = str((Path(path).parent / imp.path).resolve())
                 urdfs.append(urdf_path)
@@ -218,7 +221,7 @@ class Workspace:
                 touched |= self.index.add_file(urdf_path, [("", robot)], RANK_URDF)
         for path, st in self.files.items():          # problems are shown on each import
             if path in edited or set(st.urdfs) & changed:
-                self.urdf_diagnostics[path] = list(_urdf_problems(st.syntax))
+                self.urdf_diagnostics[path] = list(_urdf_problems(st.syntax, self.policy))
         return touched
 
     def _bind(self, path: str, binder: Binder) -> None:
@@ -345,12 +348,18 @@ def _merge_extras(into: dict, part: Mapping) -> None:
             into[key] = value
 
 
-def _urdf_problems(fs: FileSyntax) -> Iterator[Diagnostic]:
+def _urdf_problems(fs: FileSyntax, policy: PathPolicy) -> Iterator[Diagnostic]:
     for imp in fs.imports:
         if imp.path is None:
             continue
+        try:
+            policy.check(Path(fs.path).parent / imp.path, "imported file")
+        except Refused as err:
+            yield Diagnostic(err.code, str(err), imp.span)
+            continue
         urdf_path = str((Path(fs.path).parent / imp.path).resolve())
-        for p in load_urdf(urdf_path).problems:
+        result = load_urdf(urdf_path)
+        for p in (*result.problems, *mesh_problems(result.robot, urdf_path, policy)):
             related = ()
             if p.line:
                 line = p.line - 1

@@ -1,0 +1,114 @@
+"""Mesh files of a URDF robot's collision geometry, checked where they enter: inside the
+workspace, regular, at most 64 MB, and loadable by trimesh (the loader the planner uses)
+into at least one triangle with finite vertices. Each problem is a `UrdfProblem`."""
+from __future__ import annotations
+
+import os
+from functools import lru_cache
+from pathlib import Path
+from typing import Iterator
+
+from .model import UrdfRobot
+from .paths import MAX_MESH_BYTES, PathPolicy, Refused, read_bytes
+from .urdf import UrdfProblem, resolve_mesh
+
+# trimesh's loaders for the formats meshes of robots come in (file extension -> type)
+MESH_TYPES = {"stl": "stl", "obj": "obj", "ply": "ply", "off": "off", "dae": "dae", "glb": "glb",
+              "gltf": "gltf", "3mf": "3mf"}
+
+
+def mesh_problems(robot: UrdfRobot | None, urdf_path: str, policy: PathPolicy) -> Iterator[UrdfProblem]:
+    """Problems of the meshes of `robot`'s collision geometry (each file once)."""
+    if robot is None:
+        return
+    seen: set[str] = set()
+    for link in robot.links:
+        for g in link.collisions:
+            if g.kind != "mesh" or not g.filename or g.filename in seen:
+                continue
+            seen.add(g.filename)
+            line = link.span.line + 1
+            path = resolve_mesh(g.filename, Path(urdf_path))
+            if path is None:
+                continue                        # reported by urdf.py as urdf-mesh-missing
+            problem = mesh_problem(str(path), policy)
+            if problem is not None:
+                code, message = problem
+                yield UrdfProblem(code, f"mesh '{g.filename}' of link '{link.name}': {message}", line)
+
+
+def mesh_problem(path: str, policy: PathPolicy) -> tuple[str, str] | None:
+    """(code, reason) when the mesh at `path` may not or cannot be loaded, else None."""
+    try:
+        policy.check(path, "mesh")
+        st = os.stat(path)
+    except Refused as err:
+        return err.code, str(err)
+    except OSError as err:
+        return "urdf-mesh-missing", f"cannot read it: {err.strerror}"
+    return _load_problem(os.path.realpath(path), st.st_mtime_ns, st.st_size, policy)
+
+
+@lru_cache(maxsize=256)
+def _load_problem(path: str, mtime: int, size: int, policy: PathPolicy) -> tuple[str, str] | None:
+    ext = path.rsplit(".", 1)[-1].lower() if "." in Path(path).name else ""
+    file_type = MESH_TYPES.get(ext)
+    if file_type is None:
+        return "urdf-invalid", (f"the file type '.{ext}' is not a mesh format the planner reads "
+                                f"({', '.join('.' + e for e in MESH_TYPES)})" if ext else
+                                "the file has no extension, so its mesh format is unknown")
+    try:
+        data = read_bytes(path, MAX_MESH_BYTES, "mesh", policy)
+    except Refused as err:
+        return ("urdf-mesh-missing" if err.code == "file-not-found" else "urdf-invalid"), str(err)
+    try:
+        import io
+
+        import numpy as np
+        import trimesh
+        loaded = trimesh.load(io.BytesIO(data), file_type=file_type, force="mesh",
+                              resolver=_InsideResolver(path, policy))
+        vertices = np.asarray(loaded.vertices, dtype=float)
+        faces = np.asarray(loaded.faces)
+    except Exception as err:    # any loader failure on user data is the file's problem
+        reason = str(err).splitlines()[0][:200] if str(err) else type(err).__name__
+        return "urdf-invalid", f"cannot be loaded as .{ext}: {reason}"
+    if len(faces) == 0:
+        return "urdf-invalid", "it has no triangles"
+    if not np.isfinite(vertices).all():
+        return "urdf-invalid", "it has vertices that are not finite numbers"
+    return None
+
+
+class _InsideResolver:
+    """What trimesh asks for beside a mesh (a .gltf's buffers, an .obj's .mtl), read
+    only from the mesh's own folder and only within the path policy."""
+
+    def __init__(self, mesh: str, policy: PathPolicy) -> None:
+        self.folder = os.path.dirname(mesh)
+        self.policy = PathPolicy((self.folder,)) if not policy.roots else policy
+
+    def get(self, name: str) -> bytes:
+        target = os.path.realpath(os.path.join(self.folder, str(name).strip()))
+        if not (target + os.sep).startswith(self.folder + os.sep):
+            raise Refused("path-outside-workspace", f"'{name}' is outside the mesh's folder")
+        return read_bytes(target, MAX_MESH_BYTES, "file the mesh refers to", self.policy)
+
+    def namespaced(self, namespace: str) -> "_InsideResolver":
+        return self
+
+    def keys(self):
+        return iter(())
+
+    def write(self, name, data):
+        raise Refused("file-not-regular", "a mesh loader may not write files")
+
+    def __getitem__(self, name: str) -> bytes:
+        return self.get(name)
+
+    def __contains__(self, name: str) -> bool:
+        try:
+            self.get(name)
+            return True
+        except Refused:
+            return False

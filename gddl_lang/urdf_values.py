@@ -1,0 +1,67 @@
+"""The numbers of a URDF file checked where they enter: every number finite (no `nan`,
+`inf` or `1e309`), in a range the planner can compute with (|x| <= 1e6 for lengths and
+angles), masses, inertias, effort and velocity limits not negative, mesh scales positive.
+lxml has already parsed the file; this looks at attribute text only."""
+from __future__ import annotations
+
+import math
+from typing import Iterator
+
+from .urdf import UrdfProblem
+
+MAX_MAGNITUDE = 1e6      # m, rad or kg: anything larger is a typo, and overflows the planner
+
+# (element tag, attribute, how many numbers, sign rule: "any", "positive", "nonnegative")
+_ATTRIBUTES = (
+    ("origin", "xyz", 3, "any"), ("origin", "rpy", 3, "any"),
+    ("axis", "xyz", 3, "any"),
+    ("limit", "lower", 1, "any"), ("limit", "upper", 1, "any"),
+    ("limit", "effort", 1, "nonnegative"), ("limit", "velocity", 1, "nonnegative"),
+    ("mass", "value", 1, "nonnegative"),
+    ("inertia", "ixx", 1, "any"), ("inertia", "ixy", 1, "any"), ("inertia", "ixz", 1, "any"),
+    ("inertia", "iyy", 1, "any"), ("inertia", "iyz", 1, "any"), ("inertia", "izz", 1, "any"),
+    ("box", "size", 3, "any"), ("cylinder", "radius", 1, "any"),      # signs: urdf.py
+    ("cylinder", "length", 1, "any"), ("sphere", "radius", 1, "any"),
+    ("mesh", "scale", 3, "positive"),
+    ("mimic", "multiplier", 1, "any"), ("mimic", "offset", 1, "any"),
+    ("dynamics", "damping", 1, "any"), ("dynamics", "friction", 1, "any"),
+)
+
+
+def value_problems(root) -> Iterator[UrdfProblem]:
+    """Every number attribute of the elements above that is not finite, too large, or of
+    the wrong sign; the count of numbers is checked by urdf.py and skipped here."""
+    for tag, attr, count, sign in _ATTRIBUTES:
+        for el in root.iter(tag):
+            text = el.get(attr)
+            if text is None:
+                continue
+            try:
+                values = [float(v) for v in text.split()]
+            except ValueError:
+                if tag in ("mass", "inertia", "mesh", "mimic", "dynamics", "limit"):
+                    yield _bad(el, tag, attr, text, "is not a number")
+                continue
+            if tag == "mesh" and len(values) == 1:
+                values = values * 3
+            if len(values) != count:
+                continue
+            reason = _reason(values, sign)
+            if reason:
+                yield _bad(el, tag, attr, text, reason)
+
+
+def _reason(values: list[float], sign: str) -> str | None:
+    if not all(math.isfinite(v) for v in values):
+        return "is not a finite number" if len(values) == 1 else "has a value that is not a finite number"
+    if any(abs(v) > MAX_MAGNITUDE for v in values):
+        return f"is larger than {MAX_MAGNITUDE:g} in magnitude"
+    if sign == "positive" and any(v <= 0 for v in values):
+        return "must be positive"
+    if sign == "nonnegative" and any(v < 0 for v in values):
+        return "must not be negative"
+    return None
+
+
+def _bad(el, tag: str, attr: str, text: str, reason: str) -> UrdfProblem:
+    return UrdfProblem("urdf-invalid", f"<{tag} {attr}='{text}'> {reason}", el.sourceline)
