@@ -13,15 +13,17 @@ checked against the input (same tokens, still parses) before it is returned.
 from __future__ import annotations
 
 import difflib
+import os
 import re
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Union
 
-from .files import write_atomic
+from .files import ChangedOnDisk, write_atomic
 from .keywords import BLOCKS
 from .parser import parse
+from .paths import MAX_SOURCE_BYTES, Refused, read_bytes
 
 INDENT = "  "              # one indentation level
 COMMENT_GAP = 2            # at least this many spaces before a trailing `//` comment
@@ -558,6 +560,10 @@ def cmd_format(args) -> int:
     if missing:
         _err(f"gddl format: no such file or folder: {', '.join(missing)}\n")
         return 2
+    others = [p for p in paths if not Path(p).is_dir() and not p.endswith(".gddl")]
+    if others:
+        _err(f"gddl format: only .gddl files are formatted, not {', '.join(others)}\n")
+        return 2
     from .analysis import discover
     tally = _Tally()
     for path in discover(paths):
@@ -574,8 +580,9 @@ def _format_file(path: str, args, tally: _Tally) -> None:
     from .cli import _display_path
     shown = _display_path(path)
     try:
-        raw = Path(path).read_bytes().decode("utf-8")
-    except (OSError, UnicodeDecodeError) as err:
+        data = read_bytes(path, MAX_SOURCE_BYTES, "file")
+        raw = data.decode("utf-8")
+    except (Refused, UnicodeDecodeError) as err:
         _out(f"{shown}:1:1: error[syntax-error]: cannot read the file: {err}\n")
         tally.failed += 1
         return
@@ -592,8 +599,17 @@ def _format_file(path: str, args, tally: _Tally) -> None:
     if args.check:
         _out(f"would reformat {shown}\n")
     if not (args.check or args.diff):
+        if not os.stat(path).st_mode & 0o222:      # read-only: respected even by root
+            _err(f"gddl format: {shown} is read-only; it is left as it is\n")
+            tally.changed -= 1
+            tally.failed += 1
+            return
         try:
-            write_atomic(path, new.encode("utf-8"))
+            write_atomic(path, new.encode("utf-8"), expect=data)
+        except ChangedOnDisk as err:
+            _err(f"gddl format: {err}\n")
+            tally.changed -= 1
+            tally.failed += 1
         except OSError as err:
             _err(f"gddl format: cannot write {shown}: {err} (the file is unchanged)\n")
             tally.changed -= 1
@@ -601,21 +617,50 @@ def _format_file(path: str, args, tally: _Tally) -> None:
 
 
 def _format_raw(raw: str, path: str, report) -> str | None:
-    """Format text as read (keeping CRLF line ends if it has them); None after reporting
-    its syntax errors with `report`."""
-    crlf = "\r\n" in raw
-    text = raw.replace("\r\n", "\n") if crlf else raw
+    """Format text as read, keeping a leading BOM, the file's dominant line end (CRLF or
+    LF, counted outside string literals) and every string literal byte for byte; None
+    after reporting its syntax errors with `report`."""
+    bom = "\ufeff" if raw.startswith("\ufeff") else ""
+    body = _protect_strings(raw[len(bom):])
+    crlf = body.count("\r\n") * 2 > body.count("\n")
+    text = body.replace("\r\n", "\n")
     out = format_text(text)
     if out is None:
-        from .cli import format_text as diagnostic_text
-        from .source import parse_file
-        diags = [d for d in parse_file(text, path).diagnostics if d.code == "syntax-error"]
-        for d in diags:
-            report(diagnostic_text(d) + "\n")
-        if not diags:
-            report(f"{path}:1:1: error[syntax-error]: syntax error\n")
+        _report_syntax(_restore_strings(text), path, report)
         return None
-    return out.replace("\n", "\r\n") if crlf else out
+    return bom + _restore_strings(out.replace("\n", "\r\n") if crlf else out)
+
+
+_STRING_OR_COMMENT = re.compile(r'//[^\n]*|/\*.*?\*/|"(?:\\.|[^"\\])*"|\'(?:\\.|[^\'\\])*\'', re.S)
+_CR, _LF = "\ue000", "\ue001"      # stand-ins for line breaks inside string literals
+
+
+def _protect_strings(text: str) -> str:
+    """`text` with the line breaks inside string literals replaced by stand-ins, so that
+    line-end conversion never touches them (left as is if the text holds a stand-in)."""
+    if _CR in text or _LF in text:
+        return text
+
+    def swap(match: re.Match) -> str:
+        token = match.group(0)
+        return token if token.startswith("/") else token.replace("\r", _CR).replace("\n", _LF)
+    return _STRING_OR_COMMENT.sub(swap, text)
+
+
+def _restore_strings(text: str) -> str:
+    return text.replace(_CR, "\r").replace(_LF, "\n")
+
+
+def _report_syntax(text: str, path: str, report) -> bool:
+    """Report the syntax errors of `text` (True when there were any)."""
+    from .cli import format_text as diagnostic_text
+    from .source import parse_file
+    diags = [d for d in parse_file(text, path).diagnostics if d.code == "syntax-error"]
+    for d in diags:
+        report(diagnostic_text(d) + "\n")
+    if not diags:
+        report(f"{path}:1:1: error[syntax-error]: syntax error\n")
+    return True
 
 
 def _format_stdin(args) -> int:

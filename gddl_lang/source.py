@@ -26,6 +26,8 @@ class FileSyntax:
 
 def parse_file(text: str, path: str) -> FileSyntax:
     """Parse, recover from syntax errors, and lower one file. Never raises on user input."""
+    if text.startswith("\ufeff"):       # a UTF-8 BOM is no token: read as a space (offsets kept)
+        text = " " + text[1:]
     index = LineIndex(text)
     out = Lowered()
     tx, problem = parse(text)

@@ -15,6 +15,7 @@ import numpy as np
 
 from gddl_lang.analysis import analyze
 from gddl_lang.cli import format_text
+from gddl_lang.files import output_problem
 
 from planner.plan import PlanError, plan
 from planner.problem import Problem, ProblemError, build_problem, find_specification
@@ -52,14 +53,52 @@ def _positive(text: str) -> int:
 
 
 def cmd_plan(args) -> int:
+    """`gddl plan`: every failure that is not a verdict exits 2 with a one-line message,
+    and a closed stdout (`gddl plan ... | head`) ends quietly once the files are written."""
+    try:
+        return _plan(args)
+    except BrokenPipeError:
+        _quiet_stdout()
+        return getattr(args, "_verdict", 2)      # 2 when the pipe closed before the verdict
+    except KeyboardInterrupt:
+        print("gddl plan: interrupted", file=sys.stderr)
+        return 2
+    except Exception as err:   # a bug of ours or data nothing caught: a message, never a traceback
+        print(f"gddl plan: internal error: {type(err).__name__}: {err} (please report this)", file=sys.stderr)
+        return 2
+
+
+def _quiet_stdout() -> None:
+    """Point stdout at /dev/null so that Python's flush at exit does not fail again."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass
+
+
+def _check_outputs(args) -> str | None:
+    """Why --out/--render cannot be written (before planning), or None."""
+    sources = {str(Path(p).resolve()) for p in args.paths if Path(p).is_file()}
+    targets = [(o, t) for o, t in (("--out", args.out), ("--render", args.render)) if t]
+    if len(targets) == 2 and Path(args.out).resolve() == Path(args.render).resolve():
+        return f"--out and --render name the same file {args.out}; give two files"
+    for option, target in targets:
+        problem = output_problem(target, sources)
+        if problem:
+            return f"cannot write {option} {target}: {problem}"
+    return None
+
+
+def _plan(args) -> int:
     missing = [p for p in args.paths if not Path(p).exists()]
     if missing:
         print(f"gddl plan: no such file or folder: {', '.join(missing)}", file=sys.stderr)
         return 2
-    for option, target in (("--out", args.out), ("--render", args.render)):
-        if target and not Path(target).resolve().parent.is_dir():   # say so before planning
-            print(f"gddl plan: {option} {target}: no such folder {Path(target).parent}", file=sys.stderr)
-            return 2
+    problem = _check_outputs(args)             # say so before planning
+    if problem:
+        print(f"gddl plan: {problem}", file=sys.stderr)
+        return 2
     analysis = analyze(args.paths)
     if find_specification(analysis, args.spec) is None:
         built = build_problem(analysis, args.spec)
@@ -73,20 +112,28 @@ def cmd_plan(args) -> int:
                       problem=built)
     except PlanError as error:
         return _report_error(error.error)
+    verdict = 0 if any(g.passed for g in result.grasps) else 1
+    written = []
+    writers = [(args.out, "wrote", lambda: write_json(args.out, result))]
+    if result.grasps:
+        writers.append((args.render, "rendered", lambda: render(args.render, built, result.grasps[0])))
+    for target, verb, write in writers:       # the files first: a closed stdout cannot lose them
+        if not target:
+            continue
+        try:
+            write()
+        except OSError as err:
+            print(f"gddl plan: cannot write {target}: {err.strerror or err}", file=sys.stderr)
+            return 2
+        written.append(f"{verb} {target}")
+    args._verdict = verdict
     for note in built.notes:
         print(f"note: {note}")
     print_table(result)
-    try:
-        if args.out:
-            write_json(args.out, result)
-            print(f"wrote {args.out}")
-        if args.render and result.grasps:
-            render(args.render, built, result.grasps[0])
-            print(f"rendered {args.render}")
-    except OSError as err:
-        print(f"gddl plan: cannot write {err.filename or ''}: {err.strerror or err}", file=sys.stderr)
-        return 2
-    return 0 if any(g.passed for g in result.grasps) else 1
+    for line in written:
+        print(line)
+    sys.stdout.flush()
+    return verdict
 
 
 def _report_error(error: ProblemError) -> int:

@@ -11,13 +11,15 @@ errors), `{"event": "failed", "message": ...}`. Cancel it by killing its process
 from __future__ import annotations
 
 import json
+import os
 import sys
 import time
 import traceback
 from pathlib import Path
 
 from gddl_lang.analysis import analyze
-from gddl_lang.files import write_atomic
+from gddl_lang.files import output_problem, write_atomic
+from gddl_lang.paths import PathPolicy
 from planner.plan import PlanError, plan
 from planner.problem import ProblemError, build_problem
 from planner.report import markdown_report, summary
@@ -40,6 +42,10 @@ def run(request: dict) -> int:
         emit("refused", message=built.reason,
              diagnostics=[{"path": d.span.path, "line": d.span.line + 1, "code": d.code, "message": d.message}
                           for d in built.diagnostics])
+        return 2
+    problem = _outputs_problem(request)
+    if problem:
+        emit("failed", message=problem)
         return 2
     samples, seed = int(request.get("samples", 100)), int(request.get("seed", 0))
     emit("begin", total=samples)
@@ -66,6 +72,28 @@ def run(request: dict) -> int:
         write_atomic(report, markdown_report(result).encode("utf-8"))
     emit("done", result=str(out), report=report, summary=summary(result))
     return 0 if any(g.passed for g in result.grasps) else 1
+
+
+def _outputs_problem(request: dict) -> str | None:
+    """Why the result or report file may not be written, checked before planning: its
+    folder (symlinks resolved, e.g. a cloned `.gddl/results -> ..`) must lie inside the
+    workspace roots, and the file must be a writable regular non-source file."""
+    policy = PathPolicy.for_workspace(request.get("roots", ()), cwd=False)
+    for key in ("out", "report"):
+        target = request.get(key)
+        if not target:
+            continue
+        folder = Path(target).parent
+        while not folder.exists() and folder != folder.parent:
+            folder = folder.parent
+        if not policy.inside(folder):
+            return (f"refusing to write {target}: its folder resolves to {os.path.realpath(folder)}, outside the "
+                    "workspace (is .gddl/results a symbolic link?)")
+        if Path(target).parent.is_dir():
+            problem = output_problem(target)
+            if problem:
+                return f"refusing to write {target}: {problem}"
+    return None
 
 
 def main(argv: list[str] | None = None) -> int:
