@@ -25,6 +25,7 @@ CODES: dict[str, str] = {
     "urdf-not-found": "an imported URDF file does not exist",
     "urdf-invalid": "an imported URDF file is not valid XML or not a valid robot",
     "urdf-mesh-missing": "a URDF mesh file cannot be found",
+    "path-outside-workspace": "an imported file or a mesh lies outside the workspace folders and the package path",
     "internal-error": "a bug in the checker; reported instead of crashing",
     # constraint checks (thesis chapters 5 and 7.2)
     "fixed-joint-value": "a subconfiguration gives a value for a fixed joint",

@@ -43,7 +43,7 @@ def mesh_problem(path: str, policy: PathPolicy) -> tuple[str, str] | None:
         policy.check(path, "mesh")
         st = os.stat(path)
     except Refused as err:
-        return err.code, str(err)
+        return ("path-outside-workspace" if err.code == "path-outside-workspace" else "urdf-mesh-missing"), str(err)
     except OSError as err:
         return "urdf-mesh-missing", f"cannot read it: {err.strerror}"
     return _load_problem(os.path.realpath(path), st.st_mtime_ns, st.st_size, policy)

@@ -355,7 +355,8 @@ def _urdf_problems(fs: FileSyntax, policy: PathPolicy) -> Iterator[Diagnostic]:
         try:
             policy.check(Path(fs.path).parent / imp.path, "imported file")
         except Refused as err:
-            yield Diagnostic(err.code, str(err), imp.span)
+            yield Diagnostic("path-outside-workspace" if err.code == "path-outside-workspace" else "urdf-not-found",
+                             str(err), imp.span)
             continue
         urdf_path = str((Path(fs.path).parent / imp.path).resolve())
         result = load_urdf(urdf_path)
