@@ -63,8 +63,10 @@ class PathPolicy:
         if "\0" in os.fspath(path):
             raise Refused("path-invalid", f"the {what} path contains a NUL character")
         if not self.inside(path):
+            real = os.path.realpath(path)
+            via = f" (it resolves to '{real}')" if real != os.path.abspath(path) else ""
             raise Refused("path-outside-workspace",
-                          f"the {what} '{os.fspath(path)}' is outside the workspace folders and the package "
+                          f"the {what} '{os.fspath(path)}'{via} is outside the workspace folders and the package "
                           "path; only files inside them are read (docs/language.md, 'Where files may be')")
         return os.path.realpath(path)
 

@@ -80,7 +80,7 @@ def _quiet_stdout() -> None:
 def _check_outputs(args) -> str | None:
     """Why --out/--render cannot be written (before planning), or None."""
     sources = {str(Path(p).resolve()) for p in args.paths if Path(p).is_file()}
-    targets = [(o, t) for o, t in (("--out", args.out), ("--render", args.render)) if t]
+    targets = [(o, t) for o, t in (("--out", args.out), ("--render", args.render)) if t is not None]
     if len(targets) == 2 and Path(args.out).resolve() == Path(args.render).resolve():
         return f"--out and --render name the same file {args.out}; give two files"
     for option, target in targets:
