@@ -20,7 +20,8 @@ from typing import Any, Callable
 from lsprotocol import types as lsp
 from pygls.lsp.server import LanguageServer
 
-from gddl_lang.analysis import STDLIB_PATH, Analysis
+from gddl_lang.analysis import STDLIB_PATH, Analysis, read_source
+from gddl_lang.paths import PathPolicy, Refused
 from gddl_lang.source import FileSyntax
 from gddl_lang.workspace import Workspace
 
@@ -189,21 +190,26 @@ class GddlServer(LanguageServer):
             project = await loop.run_in_executor(self.executor, self._build)
         except Exception as err:
             self.log_error(f"loading the workspace failed: {err}")
-            project = Workspace()
+            project = Workspace(policy=self.path_policy())
         self.project = project
         self.ready.set()
         self.flush()
         self.publish_all()
         log.info("workspace of %d files analysed in %.2f s", len(project.paths()), time.perf_counter() - started)
 
+    def path_policy(self) -> PathPolicy | None:
+        """Imports and meshes are read only inside the workspace folders and the package
+        path (gddl_lang.paths); without folders nothing is restricted."""
+        return PathPolicy.for_workspace(self.roots, cwd=False) if self.roots else None
+
     def _build(self) -> Workspace:
         texts = {}
         for path in self.discover():
             try:
-                texts[path] = Path(path).read_text(encoding="utf-8")
-            except (OSError, UnicodeDecodeError) as err:
+                texts[path] = read_source(path)     # regular files only, at most 16 MB
+            except Refused as err:
                 log.warning("cannot read %s: %s", path, err)
-        project = Workspace()
+        project = Workspace(policy=self.path_policy())
         project.update(texts)
         return project
 
@@ -281,7 +287,10 @@ class GddlServer(LanguageServer):
             self.versions.pop(path, None)
             disk = Path(path)
             inside = any(_inside(path, r) for r in self.roots) and not self.excluded(path)
-            text = disk.read_text(encoding="utf-8") if disk.is_file() and inside else None
+            try:
+                text = read_source(path) if disk.is_file() and inside else None
+            except Refused:            # no longer a readable regular file: dropped
+                text = None
         else:
             self.open_uris[path] = uri
             self.versions[path] = version

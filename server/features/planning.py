@@ -239,11 +239,13 @@ def _saved_result(server, spec: m.SpecificationDecl) -> dict | None:
         return None
     server.plan_results_read.add(spec.qname)
     from planner.report import summary
-    from planner.result import read_json
+    from gddl_lang.paths import PathPolicy, Refused, read_text
+    from planner.result import from_json
     path = results_folder(server, spec.span.path) / f"{_file_name(spec.qname)}.json"
-    try:
-        plan = read_json(path)
-    except (OSError, ValueError):
+    policy = PathPolicy.for_workspace(server.roots or [Path(spec.span.path).parent], cwd=False)
+    try:     # a regular file inside the workspace only: `.gddl/results` may be a cloned symlink
+        plan = from_json(json.loads(read_text(path, what="plan result", policy=policy)))
+    except (Refused, OSError, ValueError, KeyError, TypeError):
         return None
     done = {"event": "done", "result": str(path), "summary": summary(plan)}
     server.plan_results[spec.qname] = done

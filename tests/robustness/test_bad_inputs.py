@@ -247,3 +247,15 @@ def test_a_broken_pipe_keeps_the_results_file(tmp_path):
     assert "Traceback" not in err and "Broken pipe" not in err, err
     assert code in (0, 1), err
     assert json.loads(out.read_text(encoding="utf-8"))["schema"].startswith("gddl-plan")
+
+
+def test_the_audit_hook_sees_an_open(tmp_path):
+    """The hook is real: with the workspace itself forbidden, its files are seen opened."""
+    ws = tmp_path / "ws"
+    ws.mkdir()
+    (ws / "a.gddl").write_text("p: Point\n")
+    cases, results = tmp_path / "c.json", tmp_path / "r.json"
+    cases.write_text(json.dumps([{"name": "x", "argv": ["check", str(ws)], "cwd": str(ws)}]))
+    subprocess.run([sys.executable, str(RUNNER), str(cases), str(results)], timeout=120, check=True,
+                   env={**os.environ, "GDDL_FORBIDDEN": str(ws)})
+    assert json.loads(results.read_text())[0]["opened"] == [str((ws / "a.gddl").resolve())]
