@@ -12,6 +12,7 @@ import difflib
 from dataclasses import dataclass
 
 from . import model as m
+from .suggest import NameIndex
 from .diagnostics import Diagnostic, Related
 from .lower import RefUse
 from .source import FileSyntax
@@ -200,6 +201,7 @@ class Binder:
     def __init__(self, index: SymbolIndex) -> None:
         self.index = index
         self._names_by_kinds: dict[frozenset[str], list[str]] = {}
+        self._forms: dict[tuple, NameIndex] = {}      # (kinds, prefixes) -> the names as written
 
     def resolve(self, use: RefUse, scope: FileScope,
                 probes: set[str] | None = None) -> tuple[Symbol | None, Diagnostic | None]:
@@ -240,14 +242,27 @@ class Binder:
         if names is None:
             names = sorted({s.qname for s in self.index.of_kinds(kinds)})
             self._names_by_kinds[kinds] = names
-        prefixes = [p for p in (use.scope, use.namespace, *scope.wildcards, STDLIB_NAMESPACE) if p]
-        forms = set()
-        for qname in names:
-            forms.add(qname)
-            for p in prefixes:
-                if qname.startswith(p + "."):
-                    forms.add(qname[len(p) + 1:])
-        return difflib.get_close_matches(use.ref.text, sorted(forms), n=3, cutoff=0.6)
+        # Names as written from here: qualified, or relative to the namespace, a wildcard
+        # import or the standard library (indexed once per binder), or to the enclosing
+        # declaration (few: found by bisection in the sorted names).
+        prefixes = tuple(p for p in (use.namespace, *scope.wildcards, STDLIB_NAMESPACE) if p)
+        index = self._forms.get((kinds, prefixes))
+        if index is None:
+            forms = set()
+            for qname in names:
+                forms.add(qname)
+                for p in prefixes:
+                    if qname.startswith(p + "."):
+                        forms.add(qname[len(p) + 1:])
+            index = self._forms[(kinds, prefixes)] = NameIndex(forms)
+        local = []
+        if use.scope:
+            lead = use.scope + "."
+            for qname in names[bisect.bisect_left(names, lead):]:
+                if not qname.startswith(lead):
+                    break
+                local.append(qname[len(lead):])
+        return index.close(use.ref.text, n=3, cutoff=0.6, extra=local)
 
     def check_import(self, imp: m.Import, probes: set[str] | None = None) -> Diagnostic | None:
         if imp.target is None:

@@ -7,8 +7,11 @@ from . import model as m
 from .diagnostics import Diagnostic
 from .lower import Lowered, RefUse, lower
 from .parser import parse
-from .recovery import package_body, split
+from .recovery import _TOKENS, line_depths, package_body, split
 from .span import LineIndex
+
+
+MAX_NESTING = 64      # bracket levels (packages included); deeper text is one syntax error
 
 
 @dataclass(frozen=True, eq=False)
@@ -30,13 +33,56 @@ def parse_file(text: str, path: str) -> FileSyntax:
         text = " " + text[1:]
     index = LineIndex(text)
     out = Lowered()
-    tx, problem = parse(text)
-    if tx is not None:
-        lower(tx, path, index, 0, out)
+    if too_deep(text, 0, len(text)) is not None:
+        tx = None
+        _skip_too_deep(text, path, index, out)
     else:
-        _recover(text, path, index, 0, len(text), "", out)
+        tx, problem = parse(text)
+        if tx is not None:
+            lower(tx, path, index, 0, out)
+        else:
+            _recover(text, path, index, 0, len(text), "", out)
     return FileSyntax(path, text, index, tuple(out.imports), tuple(out.decls), tuple(out.refs),
                       tuple(out.quantities), tuple(out.diagnostics), recovered=tx is None)
+
+
+def too_deep(text: str, start: int, end: int) -> int | None:
+    """Offset of the first bracket of text[start:end] nested deeper than MAX_NESTING
+    (brackets in strings and comments do not count), or None. Linear in the text."""
+    depth = 0
+    for mt in _TOKENS.finditer(text, start, end):
+        tok = mt.group()
+        if tok in "{([":
+            depth += 1
+            if depth > MAX_NESTING:
+                return mt.start()
+        elif tok in "})]":
+            depth = max(0, depth - 1)
+    return None
+
+
+def _skip_too_deep(text: str, path: str, index: LineIndex, out: Lowered) -> None:
+    """Recover every top-level region of the text except those nested too deep, each of
+    which becomes one syntax error (never a cascade, never a RecursionError)."""
+    starts = [o for o, d in line_depths(text, 0, len(text)) if d == 0]
+    pos = 0
+    while pos < len(text):
+        deep = too_deep(text, pos, len(text))
+        if deep is None:
+            _recover(text, path, index, pos, len(text), "", out)
+            return
+        region = max((o for o in starts if pos <= o <= deep), default=pos)
+        # the declaration ends where its brackets close, or (never closed) where recovery
+        # would end it
+        after = min((o for o in starts if o > deep), default=None)
+        if after is None:
+            after = next((b for a, b in split(text, region, len(text)) if b > deep), len(text))
+        if region > pos:
+            _recover(text, path, index, pos, region, "", out)
+        out.diagnostics.append(Diagnostic(
+            "syntax-error", f"syntax error: brackets and packages nest deeper than {MAX_NESTING} levels here; "
+            "GDDL allows at most that many (the declaration is skipped)", index.span(path, deep, deep + 1)))
+        pos = after
 
 
 def _recover(text: str, path: str, index: LineIndex, start: int, end: int, namespace: str,
