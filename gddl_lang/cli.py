@@ -89,7 +89,21 @@ def main(argv: Sequence[str] | None = None) -> int:
         args = parser.parse_args(argv)
     except SystemExit as exit_:
         return int(exit_.code or 0) and 2
-    return args.func(args)
+    try:
+        return args.func(args)
+    except BrokenPipeError:         # `gddl check ... | head`: the reader has gone; end quietly
+        try:
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        except (OSError, ValueError):
+            pass
+        return 2
+    except KeyboardInterrupt:
+        print(f"gddl {args.command}: interrupted", file=sys.stderr)
+        return 2
+    except Exception as err:        # a bug of ours: one line, never a traceback
+        print(f"gddl {args.command}: internal error: {type(err).__name__}: {err} (please report this)",
+              file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":

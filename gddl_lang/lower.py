@@ -50,6 +50,7 @@ class Lowered:
     refs: list[RefUse] = field(default_factory=list)
     quantities: list[m.Quantity] = field(default_factory=list)
     diagnostics: list[Diagnostic] = field(default_factory=list)
+    skipped: list[str] = field(default_factory=list)     # names of declarations lost to syntax errors
 
 
 def clean_name(raw: str) -> str:

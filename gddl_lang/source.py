@@ -1,10 +1,12 @@
 """One `.gddl` file parsed, recovered and lowered: the unit of caching per file."""
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
 from . import model as m
 from .diagnostics import Diagnostic
+from .hints import syntax_hint
 from .lower import Lowered, RefUse, lower
 from .parser import parse
 from .recovery import _TOKENS, line_depths, package_body, split
@@ -25,6 +27,7 @@ class FileSyntax:
     quantities: tuple[m.Quantity, ...]
     diagnostics: tuple[Diagnostic, ...]
     recovered: bool = False                    # True when the fast whole-file parse failed
+    skipped: frozenset[str] = frozenset()      # simple names of declarations skipped by syntax errors
 
 
 def parse_file(text: str, path: str) -> FileSyntax:
@@ -43,7 +46,8 @@ def parse_file(text: str, path: str) -> FileSyntax:
         else:
             _recover(text, path, index, 0, len(text), "", out)
     return FileSyntax(path, text, index, tuple(out.imports), tuple(out.decls), tuple(out.refs),
-                      tuple(out.quantities), tuple(out.diagnostics), recovered=tx is None)
+                      tuple(out.quantities), tuple(out.diagnostics), recovered=tx is None,
+                      skipped=frozenset(out.skipped))
 
 
 def too_deep(text: str, start: int, end: int) -> int | None:
@@ -107,9 +111,16 @@ def _recover(text: str, path: str, index: LineIndex, start: int, end: int, names
         stop = text.find("\n", where)
         stop = b if stop < 0 or stop > b else stop
         first = chunk.strip().splitlines()[0][:60] if chunk.strip() else ""
+        declared = _DECLARED.match(chunk)
+        if declared:          # references to it are not reported again (no cascade)
+            out.skipped.append(declared.group(1).strip("{}[] \t"))
+        hint = syntax_hint(text, a + problem.offset, a) if problem.offset <= len(chunk) else ""
         out.diagnostics.append(Diagnostic(
-            "syntax-error", f"{problem.message} (in the declaration starting '{first}'; "
+            "syntax-error", f"{problem.message}{hint} (in the declaration starting '{first}'; "
             "it is skipped until fixed)", index.span(path, where, max(stop, where + 1))))
+
+
+_DECLARED = re.compile(r"\s*(\{\s*\w+\s*\}|\[\s*\w+\s*\]|[^\W\d]\w*)\s*[:=]")
 
 
 def _code_end(chunk: str) -> int:

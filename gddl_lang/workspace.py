@@ -101,6 +101,7 @@ class Workspace:
         self.urdf_diagnostics: dict[str, list[Diagnostic]] = {}  # .gddl path -> its imports' problems
         self.duplicates: dict[str, list[Diagnostic]] = {}        # qname -> diagnostics
         self.parse_cache: dict = {}
+        self.skipped: frozenset[str] = frozenset()               # names lost to syntax errors
         self.analysis = None
         self._diagnostics_by_path: dict[str, tuple[Diagnostic, ...]] = {}
         self._std = stdlib()
@@ -127,6 +128,7 @@ class Workspace:
                 touched |= self._index(path, new)
             edited.add(path)
         t1 = time.perf_counter()
+        self.skipped = frozenset().union(*(st.syntax.skipped for st in self.files.values()))
         touched |= self._reload_urdfs(edited, set(urdf_changed))
         # A file is rebound when it looked up a name that was removed or (re)declared: that
         # covers references into the edited files, whose elements are all new objects.
@@ -242,7 +244,7 @@ class Workspace:
                     deps.add(sym.path)
                 else:
                     unresolved = True
-                    if diag is not None:
+                    if diag is not None and not _lost_to_syntax_error(use.ref.text, self.skipped):
                         diags.append(diag)
         except Exception as err:   # a bug of ours: reported, never raised at the user
             from .analysis import internal_error
@@ -334,6 +336,12 @@ class Workspace:
     def _changed_paths(self) -> set[str]:
         old, new = self._previous, self._diagnostics_by_path
         return {p for p in set(old) | set(new) if old.get(p, ()) != new.get(p, ())}
+
+
+def _lost_to_syntax_error(text: str, skipped: frozenset[str]) -> bool:
+    """True when a reference names a declaration skipped for a syntax error: that error
+    is reported once, not again at every use."""
+    return bool(skipped) and text.rsplit(".", 1)[-1].strip("{}[] \t") in skipped
 
 
 def _order(path: str, stdlib_path: str) -> tuple:
