@@ -24,6 +24,7 @@ from .evaluate import UnitEvaluator, evaluate
 from .source import FileSyntax, parse_file
 from .span import Span
 from .meshes import mesh_problems
+from .urdf_hint import missing_import_hint
 from .paths import PathPolicy, Refused
 from .urdf import load as load_urdf
 
@@ -245,13 +246,23 @@ class Workspace:
                 else:
                     unresolved = True
                     if diag is not None and not _lost_to_syntax_error(use.ref.text, self.skipped):
-                        diags.append(diag)
+                        diags.append(self._with_import_hint(diag, use.ref, path))
         except Exception as err:   # a bug of ours: reported, never raised at the user
             from .analysis import internal_error
             diags.append(internal_error("name resolution", path, err))
         deps.discard(path)
         st.resolved, st.bind_diagnostics, st.deps = resolved, diags, frozenset(deps)
         st.probes, st.unresolved = frozenset(probes), unresolved
+
+    def _with_import_hint(self, diag: Diagnostic, ref: m.Ref, path: str) -> Diagnostic:
+        """A miss of a URDF robot (or its link or joint) says which import is missing,
+        when a URDF file of that robot lies near the file."""
+        if not ref.expect & {"robot", "link", "joint"}:
+            return diag
+        hint = missing_import_hint(ref.text.split(".", 1)[0], path, self.policy)
+        generic = diag.message.find("; a URDF robot is bound by importing its file")
+        message = diag.message[:generic] if generic >= 0 else diag.message
+        return dataclasses.replace(diag, message=message + hint) if hint else diag
 
     def _dependents_closure(self, start: set[str]) -> set[str]:
         reverse: dict[str, set[str]] = {}
