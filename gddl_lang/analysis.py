@@ -122,8 +122,9 @@ def guarded(where: str, path: str, out: list[Diagnostic], fn: Callable[[], Itera
 
 
 def read_source(path: str) -> str:
-    """A .gddl file's text: a regular file of at most 16 MB in UTF-8 (a BOM dropped) with
-    CR-only line ends read as LF, as the formatter and the server read it. Raises Refused."""
+    """A .gddl file's text: a regular file of at most 16 MB in UTF-8 (a BOM dropped),
+    CRLF and CR line ends read as LF (parse_file reads a lone CR so too, for the server's
+    texts). Raises Refused."""
     text = read_text(path, MAX_SOURCE_BYTES, "file")
     return text.replace("\r\n", "\n").replace("\r", "\n") if "\r" in text else text
 

@@ -617,18 +617,20 @@ def _format_file(path: str, args, tally: _Tally) -> None:
 
 
 def _format_raw(raw: str, path: str, report) -> str | None:
-    """Format text as read, keeping a leading BOM, the file's dominant line end (CRLF or
-    LF, counted outside string literals) and every string literal byte for byte; None
+    """Format text as read, keeping a leading BOM, the file's dominant line end (CRLF,
+    LF or CR, counted outside string literals) and every string literal byte for byte; None
     after reporting its syntax errors with `report`."""
     bom = "\ufeff" if raw.startswith("\ufeff") else ""
     body = _protect_strings(raw[len(bom):])
-    crlf = body.count("\r\n") * 2 > body.count("\n")
-    text = body.replace("\r\n", "\n")
+    crlf = body.count("\r\n")
+    counts = {"\r\n": crlf, "\n": body.count("\n") - crlf, "\r": body.count("\r") - crlf}
+    ending = max(counts, key=lambda k: (counts[k], k == "\n"))      # ties: LF
+    text = body.replace("\r\n", "\n").replace("\r", "\n")
     out = format_text(text)
     if out is None:
         _report_syntax(_restore_strings(text), path, report)
         return None
-    return bom + _restore_strings(out.replace("\n", "\r\n") if crlf else out)
+    return bom + _restore_strings(out.replace("\n", ending) if ending != "\n" else out)
 
 
 _STRING_OR_COMMENT = re.compile(r'//[^\n]*|/\*.*?\*/|"(?:\\.|[^"\\])*"|\'(?:\\.|[^\'\\])*\'', re.S)

@@ -34,6 +34,8 @@ def parse_file(text: str, path: str) -> FileSyntax:
     """Parse, recover from syntax errors, and lower one file. Never raises on user input."""
     if text.startswith("\ufeff"):       # a UTF-8 BOM is no token: read as a space (offsets kept)
         text = " " + text[1:]
+    if "\r" in text:                    # a lone CR ends a line (LSP, `gddl check`): one reading
+        text = _LONE_CR.sub("\n", text)
     index = LineIndex(text)
     out = Lowered()
     if too_deep(text, 0, len(text)) is not None:
@@ -120,6 +122,7 @@ def _recover(text: str, path: str, index: LineIndex, start: int, end: int, names
             "it is skipped until fixed)", index.span(path, where, max(stop, where + 1))))
 
 
+_LONE_CR = re.compile(r"\r(?!\n)")
 _DECLARED = re.compile(r"\s*(\{\s*\w+\s*\}|\[\s*\w+\s*\]|[^\W\d]\w*)\s*[:=]")
 
 

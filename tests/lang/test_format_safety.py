@@ -70,3 +70,22 @@ def test_a_file_changed_on_disk_is_not_overwritten(tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["a.gddl"]     # no temporary file left
     write_atomic(path, PRETTY.encode(), expect=path.read_bytes())
     assert path.read_text() == PRETTY
+
+
+def test_cr_only_line_ends_are_lines_everywhere(tmp_path):
+    """A file with CR-only line ends: `check`, the workspace API (the server) and `format`
+    read the same lines, and the formatter keeps CR."""
+    from gddl_lang.source import parse_file
+    raw = "p:   Point\r[o]: OrientationFrame\r{f}: Frame(nowhere, [o])\r"
+    path = tmp_path / "a.gddl"
+    path.write_bytes(raw.encode())
+    from gddl_lang.analysis import analyze
+    checked = [(d.span.line, d.code) for d in analyze([path]).diagnostics]
+    served = [(d.span.line, d.code) for d in parse_file(raw, str(path)).diagnostics]
+    assert checked == [(2, "unresolved-reference")] and served == []
+    from gddl_lang.workspace import Workspace
+    project = Workspace()
+    project.update({str(path): raw})
+    assert [(d.span.line, d.code) for d in project.analysis.diagnostics if d.span.path == str(path)] == checked
+    assert main(["format", str(path)]) == 0
+    assert path.read_bytes() == b"p: Point\r[o]: OrientationFrame\r{f}: Frame(nowhere, [o])\r"
