@@ -3,6 +3,7 @@ deep nesting stops at the documented limit with one diagnostic and the rest of t
 file is still checked; long unit chains and many unresolved names finish."""
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -56,3 +57,23 @@ def test_pathological_text(tmp_path, name):
     assert out.count("error[unresolved-reference]") == unresolved_refs, out[-2000:]
     if syntax and name.startswith("nest"):
         assert f"deeper than {MAX_NESTING} levels" in out
+
+
+@pytest.mark.parametrize("kind", ["fifo", "too-large", "dev-zero-link"])
+def test_a_gddl_file_that_cannot_be_read_is_a_diagnostic(tmp_path, kind):
+    """Given by name: a FIFO (which would block), a sparse 17 MB file, a link to
+    /dev/zero. Each is refused before it is read; the other file is still checked."""
+    path = tmp_path / "bad.gddl"
+    if kind == "fifo":
+        os.mkfifo(path)
+    elif kind == "too-large":
+        with open(path, "wb") as f:
+            f.truncate(17 << 20)
+    else:
+        os.symlink("/dev/zero", path)
+    (tmp_path / "good.gddl").write_text(AFTER, encoding="utf-8")
+    done = subprocess.run([sys.executable, "-m", "gddl_lang.cli", "check", str(path), str(tmp_path / "good.gddl")],
+                          capture_output=True, text=True, timeout=60)
+    assert "Traceback" not in done.stderr and done.returncode == 1, done.stderr
+    reason = {"fifo": "not a regular file", "too-large": "the limit is 16 MB", "dev-zero-link": "not a regular file"}
+    assert reason[kind] in done.stdout and "error[unresolved-reference]" in done.stdout, done.stdout
