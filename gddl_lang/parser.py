@@ -5,6 +5,7 @@ offset into the parsed text; never raises on user input.
 """
 from __future__ import annotations
 
+import gc
 import re
 from dataclasses import dataclass
 from functools import lru_cache
@@ -30,6 +31,10 @@ def metamodel():
 
 def parse(text: str):
     """Parse `text` with the GDDL `Model` rule: (textx_model, None) or (None, problem)."""
+    # The parse allocates millions of objects and frees none: the cyclic collector would
+    # walk them again and again (a 10 MB file took 1.9x longer with it), so it waits.
+    collecting = gc.isenabled()
+    gc.disable()
     try:
         return metamodel().model_from_str(text), None
     except TextXSyntaxError as err:
@@ -38,6 +43,9 @@ def parse(text: str):
         return None, SyntaxProblem(0, f"cannot parse: {err}")
     except RecursionError:
         return None, SyntaxProblem(0, "cannot parse: the text nests too deeply")
+    finally:
+        if collecting:
+            gc.enable()
 
 
 def _offset(text: str, line: int | None, col: int | None) -> int:
