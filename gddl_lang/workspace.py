@@ -23,6 +23,9 @@ from .diagnostics import Diagnostic, Related
 from .evaluate import UnitEvaluator, evaluate
 from .source import FileSyntax, parse_file
 from .span import Span
+from .meshes import mesh_problems
+from .urdf_hint import missing_import_hint
+from .paths import PathPolicy, Refused
 from .urdf import load as load_urdf
 
 RANK_STDLIB, RANK_GDDL, RANK_URDF = 0, 1, 2
@@ -87,9 +90,10 @@ class Workspace:
     """Files by path (the standard library included), their analysis, and the
     dependency graph between them. Not thread-safe: one owner calls `update`."""
 
-    def __init__(self, run_checks: bool = True) -> None:
+    def __init__(self, run_checks: bool = True, policy: PathPolicy | None = None) -> None:
         from .analysis import STDLIB_PATH, stdlib
         self.run_checks = run_checks
+        self.policy = policy or PathPolicy()       # where imports and meshes may be read from
         self.stdlib_path = STDLIB_PATH
         self.index = SymbolIndex()
         self.files: dict[str, _FileState] = {}
@@ -98,6 +102,7 @@ class Workspace:
         self.urdf_diagnostics: dict[str, list[Diagnostic]] = {}  # .gddl path -> its imports' problems
         self.duplicates: dict[str, list[Diagnostic]] = {}        # qname -> diagnostics
         self.parse_cache: dict = {}
+        self.skipped: frozenset[str] = frozenset()               # names lost to syntax errors
         self.analysis = None
         self._diagnostics_by_path: dict[str, tuple[Diagnostic, ...]] = {}
         self._std = stdlib()
@@ -124,6 +129,7 @@ class Workspace:
                 touched |= self._index(path, new)
             edited.add(path)
         t1 = time.perf_counter()
+        self.skipped = frozenset().union(*(st.syntax.skipped for st in self.files.values()))
         touched |= self._reload_urdfs(edited, set(urdf_changed))
         # A file is rebound when it looked up a name that was removed or (re)declared: that
         # covers references into the edited files, whose elements are all new objects.
@@ -191,7 +197,7 @@ class Workspace:
                 continue
             urdfs = []
             for imp in st.syntax.imports:
-                if imp.path is None:
+                if imp.path is None or not self.policy.inside(Path(path).parent / imp.path):
                     continue
                 urdf_path = str((Path(path).parent / imp.path).resolve())
                 urdfs.append(urdf_path)
@@ -218,7 +224,7 @@ class Workspace:
                 touched |= self.index.add_file(urdf_path, [("", robot)], RANK_URDF)
         for path, st in self.files.items():          # problems are shown on each import
             if path in edited or set(st.urdfs) & changed:
-                self.urdf_diagnostics[path] = list(_urdf_problems(st.syntax))
+                self.urdf_diagnostics[path] = list(_urdf_problems(st.syntax, self.policy))
         return touched
 
     def _bind(self, path: str, binder: Binder) -> None:
@@ -239,14 +245,24 @@ class Workspace:
                     deps.add(sym.path)
                 else:
                     unresolved = True
-                    if diag is not None:
-                        diags.append(diag)
+                    if diag is not None and not _lost_to_syntax_error(use.ref.text, self.skipped):
+                        diags.append(self._with_import_hint(diag, use.ref, path))
         except Exception as err:   # a bug of ours: reported, never raised at the user
             from .analysis import internal_error
             diags.append(internal_error("name resolution", path, err))
         deps.discard(path)
         st.resolved, st.bind_diagnostics, st.deps = resolved, diags, frozenset(deps)
         st.probes, st.unresolved = frozenset(probes), unresolved
+
+    def _with_import_hint(self, diag: Diagnostic, ref: m.Ref, path: str) -> Diagnostic:
+        """A miss of a URDF robot (or its link or joint) says which import is missing,
+        when a URDF file of that robot lies near the file."""
+        if not ref.expect & {"robot", "link", "joint"}:
+            return diag
+        hint = missing_import_hint(ref.text.split(".", 1)[0], path, self.policy)
+        generic = diag.message.find("; a URDF robot is bound by importing its file")
+        message = diag.message[:generic] if generic >= 0 else diag.message
+        return dataclasses.replace(diag, message=message + hint) if hint else diag
 
     def _dependents_closure(self, start: set[str]) -> set[str]:
         reverse: dict[str, set[str]] = {}
@@ -333,6 +349,12 @@ class Workspace:
         return {p for p in set(old) | set(new) if old.get(p, ()) != new.get(p, ())}
 
 
+def _lost_to_syntax_error(text: str, skipped: frozenset[str]) -> bool:
+    """True when a reference names a declaration skipped for a syntax error: that error
+    is reported once, not again at every use."""
+    return bool(skipped) and text.rsplit(".", 1)[-1].strip("{}[] \t") in skipped
+
+
 def _order(path: str, stdlib_path: str) -> tuple:
     return (path != stdlib_path, path)
 
@@ -345,12 +367,19 @@ def _merge_extras(into: dict, part: Mapping) -> None:
             into[key] = value
 
 
-def _urdf_problems(fs: FileSyntax) -> Iterator[Diagnostic]:
+def _urdf_problems(fs: FileSyntax, policy: PathPolicy) -> Iterator[Diagnostic]:
     for imp in fs.imports:
         if imp.path is None:
             continue
+        try:
+            policy.check(Path(fs.path).parent / imp.path, "imported file")
+        except Refused as err:
+            yield Diagnostic("path-outside-workspace" if err.code == "path-outside-workspace" else "urdf-not-found",
+                             str(err), imp.span)
+            continue
         urdf_path = str((Path(fs.path).parent / imp.path).resolve())
-        for p in load_urdf(urdf_path).problems:
+        result = load_urdf(urdf_path)
+        for p in (*result.problems, *mesh_problems(result.robot, urdf_path, policy)):
             related = ()
             if p.line:
                 line = p.line - 1
