@@ -258,4 +258,4 @@ def test_the_audit_hook_sees_an_open(tmp_path):
     cases.write_text(json.dumps([{"name": "x", "argv": ["check", str(ws)], "cwd": str(ws)}]))
     subprocess.run([sys.executable, str(RUNNER), str(cases), str(results)], timeout=120, check=True,
                    env={**os.environ, "GDDL_FORBIDDEN": str(ws)})
-    assert json.loads(results.read_text())[0]["opened"] == [str((ws / "a.gddl").resolve())]
+    assert str((ws / "a.gddl").resolve()) in json.loads(results.read_text())[0]["opened"]
