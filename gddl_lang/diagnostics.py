@@ -25,6 +25,9 @@ CODES: dict[str, str] = {
     "urdf-not-found": "an imported URDF file does not exist",
     "urdf-invalid": "an imported URDF file is not valid XML or not a valid robot",
     "urdf-mesh-missing": "a URDF mesh file cannot be found",
+    "urdf-package-not-found": "the package of a package:// URI is on no folder of the package search",
+    "urdf-quirk": "a URDF departs from the format in a way robotics tools accept; read as they do",
+    "xacro-error": "an imported .xacro file cannot be expanded",
     "internal-error": "a bug in the checker; reported instead of crashing",
     # constraint checks (thesis chapters 5 and 7.2)
     "fixed-joint-value": "a subconfiguration gives a value for a fixed joint",

@@ -154,12 +154,26 @@ class Lowerer:
         for item in getattr(tx_model, "items", ()):
             self.top_item(item)
 
+    def file_import(self, item, span: Span) -> m.Import:
+        """`import "file" as name with { arg: "value" }`; a repeated argument is reported."""
+        alias = getattr(item, "alias", None)
+        args: list[tuple[str, str]] = []
+        for arg in getattr(getattr(item, "args", None), "items", None) or ():
+            text = arg.text if arg.text else str(arg.number)
+            if any(name == arg.name for name, _ in args):
+                self.error("duplicate-field", f"xacro argument '{arg.name}' is given twice", self.span(arg))
+                continue
+            args.append((arg.name, text))
+        return m.Import(span=span, path=item.path, alias=alias.name if alias is not None else None,
+                        alias_span=self.name_span(alias, alias.name) if alias is not None else None,
+                        args=tuple(args))
+
     def top_item(self, item) -> None:
         cls = type(item).__name__
         if cls == "Import":
             span = self.span(item)
             if item.path:
-                self.out.imports.append(m.Import(span=span, path=item.path))
+                self.out.imports.append(self.file_import(item, span))
             else:
                 self.out.imports.append(m.Import(span=span, target=item.target.name,
                                                  target_span=self.span(item.target)))

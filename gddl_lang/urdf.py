@@ -9,6 +9,7 @@ from __future__ import annotations
 import io
 import logging
 import os
+import re
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -17,16 +18,20 @@ import numpy as np
 from lxml import etree
 
 from .model import UrdfGeometry, UrdfJoint, UrdfLink, UrdfRobot
+from .packages import find_package, ros_package_path
 from .span import Span
+from .xacro_expand import expand as expand_xacro, is_xacro
 
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
 
 
 @dataclass(frozen=True)
 class UrdfProblem:
-    code: str           # urdf-not-found, urdf-invalid, urdf-mesh-missing
+    code: str           # urdf-not-found, urdf-invalid, urdf-mesh-missing, urdf-quirk, ...
     message: str
-    line: int | None    # 1-based line in the URDF file
+    line: int | None    # 1-based line in the URDF file (or in `path` when given)
+    severity: str = "error"
+    path: str | None = None   # the file the line is in, when not the imported one (xacro includes)
 
 
 @dataclass(frozen=True)
@@ -34,37 +39,99 @@ class UrdfResult:
     path: str
     robot: UrdfRobot | None
     problems: tuple[UrdfProblem, ...]
+    sources: tuple[str, ...] = ()   # every file read: the URDF or xacro, then xacro includes
 
 
-def load(path: str) -> UrdfResult:
-    """Load `path` strictly; cached while the file's size and mtime stay the same."""
+def load(path: str, args: tuple[tuple[str, str], ...] = (), package_path: tuple[str, ...] = ()) -> UrdfResult:
+    """Load `path` strictly (a `.xacro` is expanded first with `args`); `package_path` is
+    searched for `package://` packages before ROS_PACKAGE_PATH and the URDF's ancestors
+    (gddl_lang.packages). Cached while the files read keep their size and mtime."""
     try:
         st = os.stat(path)
     except OSError:
-        return UrdfResult(path, None, (UrdfProblem("urdf-not-found", f"URDF file '{path}' does not exist", None),))
-    return _load(path, st.st_mtime_ns, st.st_size)
+        return UrdfResult(path, None, (UrdfProblem("urdf-not-found", f"URDF file '{path}' does not exist", None),),
+                          (path,))
+    search = (tuple(package_path), ros_package_path())
+    sources = _XACRO_SOURCES.get((path, args, search), (path,))
+    return _load(path, args, search, _stamp(sources) if len(sources) > 1 else ((st.st_mtime_ns, st.st_size),))
+
+
+_XACRO_SOURCES: dict = {}   # (path, args, search) -> the files its last expansion read
+
+
+def _stamp(paths: tuple[str, ...]) -> tuple:
+    out = []
+    for p in paths:
+        try:
+            st = os.stat(p)
+            out.append((st.st_mtime_ns, st.st_size))
+        except OSError:
+            out.append(None)
+    return tuple(out)
 
 
 @lru_cache(maxsize=64)
-def _load(path: str, mtime: int, size: int) -> UrdfResult:
-    try:
-        data = Path(path).read_bytes()
-    except OSError as err:
-        return UrdfResult(path, None, (UrdfProblem("urdf-not-found", f"cannot read '{path}': {err.strerror}", None),))
+def _load(path: str, args: tuple, search: tuple, stamp: tuple) -> UrdfResult:
+    quirks: list[UrdfProblem] = []
+    if is_xacro(path):
+        expanded = expand_xacro(path, args, lambda pkg: _package_folder(pkg, Path(path), search))
+        _XACRO_SOURCES[(path, args, search)] = expanded.sources
+        if expanded.xml is None:
+            err = expanded.error
+            return UrdfResult(path, None, (UrdfProblem("xacro-error", err.message, err.line,
+                                                       path=err.path if err.path != path else None),),
+                              expanded.sources)
+        data, sources = expanded.xml, expanded.sources
+    else:
+        try:
+            data = Path(path).read_bytes()
+        except OSError as err:
+            return UrdfResult(path, None, (UrdfProblem("urdf-not-found", f"cannot read '{path}': {err.strerror}", None),),
+                              (path,))
+        sources = (path,)
+        if args:
+            quirks.append(UrdfProblem("xacro-error", "arguments are given with `with { ... }`, but this is "
+                                      "not a .xacro file; they are ignored", None, "warning"))
+    data, version_quirk = _xml_version_quirk(data)
+    quirks += version_quirk
     try:
         root = etree.fromstring(data, etree.XMLParser(recover=False, remove_comments=True))
     except etree.XMLSyntaxError as err:
         line = err.lineno if err.lineno else None
-        return UrdfResult(path, None, (UrdfProblem("urdf-invalid", f"not well-formed XML: {err.msg}", line),))
-    problems = _check_structure(root, Path(path))
+        return UrdfResult(path, None, (UrdfProblem("urdf-invalid", f"not well-formed XML: {err.msg}", line),), sources)
+    problems = quirks + _check_structure(root, Path(path), search)
+    if is_xacro(path):   # lines of the expansion are not the xacro's: name the element instead
+        problems = [p if p.code == "urdf-quirk" else UrdfProblem(p.code, f"{p.message} (in the xacro expansion)",
+                                                                 None, p.severity) for p in problems]
     if any(p.code == "urdf-invalid" for p in problems):
         return UrdfResult(path, None, tuple(problems))
     try:
-        robot = _lower(root, data, path)
+        robot = _lower(root, data, path, search)
     except Exception as err:  # yourdfpy raising on something we did not foresee
         problems.append(UrdfProblem("urdf-invalid", f"cannot read the robot: {err}", None))
         robot = None
-    return UrdfResult(path, robot, tuple(problems))
+    return UrdfResult(path, robot, tuple(problems), sources)
+
+
+_XML_DECL = re.compile(rb"^(\s*<\?xml[^>]*?version\s*=\s*[\"'])([^\"']*)([\"'])")
+
+
+def _xml_version_quirk(data: bytes) -> tuple[bytes, list[UrdfProblem]]:
+    """`<?xml version="0.0"?>` (and other versions but 1.x), which libxml2 refuses and
+    urdfdom, pybullet and MuJoCo read: parsed as 1.0 (same length, so lines stay)."""
+    match = _XML_DECL.match(data)
+    if match is None or re.fullmatch(rb"1\.[0-9]+", match.group(2)):
+        return data, []
+    version = match.group(2)
+    data = data[:match.start(2)] + b"1.0" + data[match.end(2):]   # no newline inside: lines stay
+    line = data[:match.start(2)].count(b"\n") + 1
+    return data, [UrdfProblem("urdf-quirk", f"XML declaration version '{version.decode('ascii', 'replace')}' "
+                              "is not 1.0; read as 1.0, as ROS, pybullet and MuJoCo do", line, "warning")]
+
+
+def _package_folder(pkg: str, urdf: Path, search: tuple) -> str | None:
+    found = find_package(pkg, urdf, search[0]).folder
+    return str(found) if found is not None else None
 
 
 def _floats(text: str | None, count: int) -> list[float] | None:
@@ -75,8 +142,9 @@ def _floats(text: str | None, count: int) -> list[float] | None:
     return values if len(values) == count else None
 
 
-def _check_structure(root, path: Path) -> list[UrdfProblem]:
+def _check_structure(root, path: Path, search: tuple = ((), ())) -> list[UrdfProblem]:
     problems: list[UrdfProblem] = []
+    packages: dict[str, object] = {}   # package name -> lookup, one diagnostic per missing package
 
     def bad(msg: str, el) -> None:
         problems.append(UrdfProblem("urdf-invalid", msg, el.sourceline))
@@ -95,7 +163,7 @@ def _check_structure(root, path: Path) -> list[UrdfProblem]:
             bad(f"link '{name}' is defined twice", link)
         links[name] = link
         for geom in link.iter("geometry"):
-            problems += _check_geometry(geom, path)
+            problems += _check_geometry(geom, path, search, packages)
     children: dict[str, str] = {}
     joint_names = {j.get("name") for j in root.findall("joint")}
     seen_joints: set[str] = set()
@@ -130,7 +198,9 @@ def _check_structure(root, path: Path) -> list[UrdfProblem]:
             elif float(limit.get("lower")) > float(limit.get("upper")):
                 bad(f"{label} has lower limit {limit.get('lower')} above upper {limit.get('upper')}", limit)
         axis = joint.find("axis")
-        if axis is not None:
+        if axis is not None and jtype == "fixed":
+            problems += _fixed_axis_quirk(axis, label)
+        elif axis is not None:
             xyz = _floats(axis.get("xyz"), 3)
             if xyz is None or not any(xyz):
                 bad(f"{label} has axis '{axis.get('xyz')}'; expected three numbers, not all zero", axis)
@@ -157,7 +227,31 @@ def _check_origin(origin, label: str) -> list[UrdfProblem]:
     return out
 
 
-def _check_geometry(geom, path: Path) -> list[UrdfProblem]:
+def _fixed_axis_quirk(axis, label: str) -> list[UrdfProblem]:
+    """URDF ignores the axis of a fixed joint (urdfdom does not read it): any axis is
+    accepted, an unusable one with a warning."""
+    xyz = _floats(axis.get("xyz"), 3)
+    if xyz is not None and any(xyz):
+        return []
+    return [UrdfProblem("urdf-quirk", f"{label} is fixed and has axis '{axis.get('xyz')}'; "
+                        "the axis of a fixed joint is ignored", axis.sourceline, "warning")]
+
+
+def _package_found(filename: str, path: Path, search: tuple, packages: dict, out: list, line: int | None) -> bool:
+    """False for a `package://` URI whose package is not found; the first time for each
+    package, a diagnostic naming the folders searched goes to `out`."""
+    if not filename.startswith("package://"):
+        return True
+    pkg = filename[len("package://"):].partition("/")[0]
+    if pkg not in packages:
+        lookup = packages[pkg] = find_package(pkg, path, search[0])
+        if lookup.folder is None:
+            out.append(UrdfProblem("urdf-package-not-found", f"package '{pkg}' (of mesh '{filename}') not found; "
+                                   f"looked in {'; '.join(lookup.looked)}", line))
+    return packages[pkg].folder is not None
+
+
+def _check_geometry(geom, path: Path, search: tuple = ((), ()), packages: dict | None = None) -> list[UrdfProblem]:
     out = []
     shape = next(iter(geom), None)
     if shape is None:
@@ -174,23 +268,24 @@ def _check_geometry(geom, path: Path) -> list[UrdfProblem]:
         filename = shape.get("filename")
         if not filename:
             out.append(UrdfProblem("urdf-invalid", "<mesh> has no filename", shape.sourceline))
-        elif resolve_mesh(filename, path) is None:
+        elif not _package_found(filename, path, search, {} if packages is None else packages, out, shape.sourceline):
+            pass   # the missing package is reported once, not every mesh in it
+        elif resolve_mesh(filename, path, search[0]) is None:
             out.append(UrdfProblem("urdf-mesh-missing", f"mesh '{filename}' not found", shape.sourceline))
     else:
         out.append(UrdfProblem("urdf-invalid", f"unknown geometry <{shape.tag}>", shape.sourceline))
     return out
 
 
-def resolve_mesh(filename: str, urdf: Path) -> Path | None:
-    """A mesh URI as a file: `package://pkg/rest` against every ancestor folder of the
-    URDF that contains `pkg` (or is named `pkg`), `file://` and relative paths."""
+def resolve_mesh(filename: str, urdf: Path, package_path: tuple[str, ...] = ()) -> Path | None:
+    """A mesh URI as a file: `package://pkg/rest` in the package found by the package
+    search (gddl_lang.packages: `package_path`, ROS_PACKAGE_PATH, above the URDF),
+    `file://` and relative paths (relative to the URDF's folder)."""
     if filename.startswith("package://"):
         pkg, _, rest = filename[len("package://"):].partition("/")
-        for folder in urdf.resolve().parents:
-            for candidate in (folder / pkg / rest, folder / rest if folder.name == pkg else None):
-                if candidate is not None and candidate.is_file():
-                    return candidate
-        return None
+        folder = find_package(pkg, urdf, package_path).folder
+        candidate = folder / rest if folder is not None else None
+        return candidate if candidate is not None and candidate.is_file() else None
     if filename.startswith("file://"):
         candidate = Path(filename[len("file://"):])
     else:
@@ -205,7 +300,7 @@ def _matrix(origin) -> tuple:
     return tuple(tuple(float(v) for v in row) for row in m)
 
 
-def _lower(root, data: bytes, path: str) -> UrdfRobot:
+def _lower(root, data: bytes, path: str, search: tuple = ((), ())) -> UrdfRobot:
     import yourdfpy  # heavy import (trimesh); only needed once a URDF is valid
 
     logging.getLogger("yourdfpy").setLevel(logging.ERROR)
@@ -222,7 +317,7 @@ def _lower(root, data: bytes, path: str) -> UrdfRobot:
 
     links = []
     for link in parsed.links:
-        collisions = tuple(g for g in (_geometry(c) for c in link.collisions) if g is not None)
+        collisions = tuple(g for g in (_geometry(c, Path(path), search[0]) for c in link.collisions) if g is not None)
         inertial = link.inertial
         links.append(UrdfLink(name=link.name, qname=f"{robot_name}.{link.name}", span=span("link", link.name),
                               name_span=span("link", link.name), robot=robot_name, collisions=collisions,
@@ -251,7 +346,7 @@ def _lower(root, data: bytes, path: str) -> UrdfRobot:
                      links=tuple(links), joints=tuple(joints), root=root_link)
 
 
-def _geometry(collision) -> UrdfGeometry | None:
+def _geometry(collision, urdf: Path, package_path: tuple[str, ...] = ()) -> UrdfGeometry | None:
     g = collision.geometry
     origin = _matrix(collision.origin)
     if g.box is not None:
@@ -263,5 +358,7 @@ def _geometry(collision) -> UrdfGeometry | None:
     if g.mesh is not None:
         scale = g.mesh.scale if g.mesh.scale is not None else (1.0, 1.0, 1.0)
         scale = (float(scale),) * 3 if np.isscalar(scale) else tuple(float(v) for v in scale)
-        return UrdfGeometry(kind="mesh", params=scale, origin=origin, filename=g.mesh.filename)
+        found = resolve_mesh(g.mesh.filename or "", urdf, package_path)
+        return UrdfGeometry(kind="mesh", params=scale, origin=origin, filename=g.mesh.filename,
+                            mesh_path=str(found) if found is not None else None)
     return None

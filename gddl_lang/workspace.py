@@ -13,7 +13,6 @@ from __future__ import annotations
 import dataclasses
 import time
 from dataclasses import dataclass, field
-from pathlib import Path
 from types import MappingProxyType
 from typing import Iterable, Iterator, Mapping
 
@@ -22,8 +21,7 @@ from .binder import Binder, SymbolIndex, file_scope
 from .diagnostics import Diagnostic, Related
 from .evaluate import UnitEvaluator, evaluate
 from .source import FileSyntax, parse_file
-from .span import Span
-from .urdf import load as load_urdf
+from . import robot_imports
 
 RANK_STDLIB, RANK_GDDL, RANK_URDF = 0, 1, 2
 
@@ -37,7 +35,7 @@ class _FileState:
     bind_diagnostics: list = field(default_factory=list)
     deps: frozenset = frozenset()                         # paths its references resolve into
     probes: frozenset = frozenset()                       # qnames looked up
-    urdfs: tuple = ()                                     # URDF paths imported
+    urdfs: tuple = ()                                     # keys of the robots imported (robot_imports)
     values: dict = field(default_factory=dict)            # Quantity -> SI pint quantity
     unit_diagnostics: list = field(default_factory=list)
     check_diagnostics: list = field(default_factory=list)
@@ -87,14 +85,18 @@ class Workspace:
     """Files by path (the standard library included), their analysis, and the
     dependency graph between them. Not thread-safe: one owner calls `update`."""
 
-    def __init__(self, run_checks: bool = True) -> None:
+    def __init__(self, run_checks: bool = True, package_path: Iterable[str] = ()) -> None:
         from .analysis import STDLIB_PATH, stdlib
         self.run_checks = run_checks
+        self.package_path = tuple(package_path)   # folders searched first for package:// URIs
         self.stdlib_path = STDLIB_PATH
         self.index = SymbolIndex()
         self.files: dict[str, _FileState] = {}
-        self.robots: dict[str, tuple[m.UrdfRobot, str]] = {}     # name -> (robot, urdf path)
-        self.importers: dict[str, set[str]] = {}                # urdf path -> .gddl paths
+        self.robots: dict[str, tuple[m.UrdfRobot, str]] = {}     # name -> (robot, import key)
+        self.importers: dict[str, set[str]] = {}                # import key -> .gddl paths
+        self.loaded: dict[str, m.UrdfRobot] = {}                 # import key -> its robot
+        self.sources: dict[str, tuple[str, ...]] = {}            # import key -> files it read
+        self.robot_duplicates: dict[str, list[Diagnostic]] = {}  # .gddl path -> duplicate robots
         self.urdf_diagnostics: dict[str, list[Diagnostic]] = {}  # .gddl path -> its imports' problems
         self.duplicates: dict[str, list[Diagnostic]] = {}        # qname -> diagnostics
         self.parse_cache: dict = {}
@@ -158,6 +160,19 @@ class Workspace:
     def paths(self) -> list[str]:
         return sorted(p for p in self.files if p != self.stdlib_path)
 
+    def set_package_path(self, folders: Iterable[str]) -> Update | None:
+        """Search `folders` first for `package://` packages; reloads every robot when the
+        path changed (None when it did not)."""
+        folders = tuple(folders)
+        if folders == self.package_path:
+            return None
+        self.package_path = folders
+        return self.update({}, urdf_changed=list(self.importers))
+
+    def urdf_files(self) -> set[str]:
+        """Every URDF, xacro and xacro include the workspace's robots were read from."""
+        return {p for srcs in self.sources.values() for p in srcs}
+
     # -- phases ------------------------------------------------------------------------
     def _parse(self, path: str, text: str) -> FileSyntax:
         key = (path, text)
@@ -185,40 +200,54 @@ class Workspace:
         """Register the URDF imports of edited files; (re)load robots of URDF files that
         gained their first importer, lost their last one, or changed on disk."""
         touched: set[str] = set()
+        # files changed on disk -> the import keys that read them (xacro includes too)
+        changed = {k for k, srcs in self.sources.items() if changed & set(srcs)} | (changed & set(self.importers))
         for path in edited:
             st = self.files.get(path)
             if st is None:
                 continue
-            urdfs = []
-            for imp in st.syntax.imports:
-                if imp.path is None:
-                    continue
-                urdf_path = str((Path(path).parent / imp.path).resolve())
-                urdfs.append(urdf_path)
-                if not self.importers.get(urdf_path):
-                    changed.add(urdf_path)
-                self.importers.setdefault(urdf_path, set()).add(path)
-            st.urdfs = tuple(urdfs)
-        for urdf_path, users in list(self.importers.items()):
+            keys = []
+            for _, ri in robot_imports.file_imports(st.syntax):
+                keys.append(ri.key)
+                if not self.importers.get(ri.key):
+                    changed.add(ri.key)
+                self.importers.setdefault(ri.key, set()).add(path)
+            st.urdfs = tuple(keys)
+        for key, users in list(self.importers.items()):
             if not users:
-                changed.add(urdf_path)
-        for urdf_path in changed:
-            touched |= self.index.remove_path(urdf_path)
-            for name, (robot, where) in list(self.robots.items()):
-                if where == urdf_path:
-                    del self.robots[name]
-            users = self.importers.get(urdf_path)
-            if not users:
-                self.importers.pop(urdf_path, None)
+                changed.add(key)
+        imports = {ri.key: ri for st in self.files.values() for _, ri in robot_imports.file_imports(st.syntax)}
+        for key in changed:
+            self.loaded.pop(key, None)
+            self.sources.pop(key, None)
+            if not self.importers.get(key):
+                self.importers.pop(key, None)
                 continue
-            result = load_urdf(urdf_path)
-            robot = result.robot
-            if robot is not None and robot.name not in self.robots:
-                self.robots[robot.name] = (robot, urdf_path)
-                touched |= self.index.add_file(urdf_path, [("", robot)], RANK_URDF)
+            result, robot = robot_imports.load(imports[key], self.package_path)
+            self.sources[key] = result.sources or (imports[key].path,)
+            if robot is not None:
+                self.loaded[key] = robot
+        touched |= self._register_robots()
         for path, st in self.files.items():          # problems are shown on each import
             if path in edited or set(st.urdfs) & changed:
-                self.urdf_diagnostics[path] = list(_urdf_problems(st.syntax))
+                self.urdf_diagnostics[path] = list(robot_imports.problems(st.syntax, self.package_path))
+        self.robot_duplicates = robot_imports.duplicate_robots(
+            {p: st.syntax for p, st in self.files.items()}, self.loaded)
+        return touched
+
+    def _register_robots(self) -> set[str]:
+        """Index, for each robot name, the robot of the import that owns it."""
+        touched: set[str] = set()
+        owners = robot_imports.winners(self.loaded)
+        for name, (robot, key) in list(self.robots.items()):
+            if owners.get(name) != key or self.loaded.get(key) is not robot:
+                touched |= self.index.remove_path(key)
+                del self.robots[name]
+        for name, key in owners.items():
+            if name not in self.robots:
+                robot = self.loaded[key]
+                self.robots[name] = (robot, key)
+                touched |= self.index.add_file(key, [("", robot)], RANK_URDF)
         return touched
 
     def _bind(self, path: str, binder: Binder) -> None:
@@ -313,7 +342,7 @@ class Workspace:
         for st in self.files.values():
             fs = st.syntax
             for group in (fs.diagnostics, st.bind_diagnostics, st.unit_diagnostics, st.check_diagnostics,
-                          self.urdf_diagnostics.get(fs.path, ())):
+                          self.urdf_diagnostics.get(fs.path, ()), self.robot_duplicates.get(fs.path, ())):
                 for d in group:
                     by_path.setdefault(d.span.path, []).append(d)
         for diags in self.duplicates.values():
@@ -344,16 +373,3 @@ def _merge_extras(into: dict, part: Mapping) -> None:
         else:
             into[key] = value
 
-
-def _urdf_problems(fs: FileSyntax) -> Iterator[Diagnostic]:
-    for imp in fs.imports:
-        if imp.path is None:
-            continue
-        urdf_path = str((Path(fs.path).parent / imp.path).resolve())
-        for p in load_urdf(urdf_path).problems:
-            related = ()
-            if p.line:
-                line = p.line - 1
-                related = (Related(Span(urdf_path, 0, 0, line, 0, line, 0), p.message),)
-            where = f"{imp.path}:{p.line}: " if p.line else ""
-            yield Diagnostic(p.code, f"{where}{p.message}", imp.span, related=related)

@@ -359,7 +359,7 @@ def _load_mesh(robot: m.UrdfRobot, g: m.UrdfGeometry) -> tuple[np.ndarray, np.nd
     import trimesh
 
     from gddl_lang.urdf import resolve_mesh
-    path = resolve_mesh(g.filename or "", Path(robot.span.path))
+    path = Path(g.mesh_path) if g.mesh_path else resolve_mesh(g.filename or "", Path(robot.span.path))
     if path is None:
         raise _Fail(f"mesh '{g.filename}' of '{robot.name}' not found")
     loaded = trimesh.load(str(path), force="mesh")

@@ -34,6 +34,12 @@ def test_only_collision_imports_fcl():
     assert users in ([], ["planner/collision.py"])
 
 
+def test_only_xacro_expand_imports_xacro():
+    users = [p.relative_to(ROOT).as_posix() for pkg in ("gddl_lang", "server", "planner")
+             for p in _modules(pkg) if "xacro" in _imports(p)]
+    assert users == ["gddl_lang/xacro_expand.py"]
+
+
 def test_language_core_is_pure():
     for p in _modules("gddl_lang"):
         if p.name == "cli.py":

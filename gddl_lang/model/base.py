@@ -63,11 +63,16 @@ class Quantity(Node):
 
 @dataclass(frozen=True, kw_only=True, eq=False)
 class Import(Node):
-    """`import "file.urdf"` (path), `import a.b.*` or `import a.b.name` (target)."""
+    """`import "file.urdf"` (path), `import a.b.*` or `import a.b.name` (target).
+    A file import may name its robot (`as name`) and give xacro arguments
+    (`with { name: "value" }`, as (name, text) pairs in source order)."""
 
     path: str | None = None
     target: str | None = None
     target_span: Span | None = None
+    alias: str | None = None
+    alias_span: Span | None = None
+    args: tuple[tuple[str, str], ...] = ()
 
     @property
     def wildcard(self) -> bool:

@@ -15,12 +15,14 @@ Matrix4 = tuple[tuple[float, float, float, float], ...]
 @dataclass(frozen=True, kw_only=True)
 class UrdfGeometry:
     """One collision element: kind box (size xyz), cylinder (radius, length), sphere
-    (radius) or mesh (filename, scale xyz); `origin` relative to the link frame."""
+    (radius) or mesh (filename, scale xyz); `origin` relative to the link frame;
+    `mesh_path` the mesh file found by the package search when loading."""
 
     kind: str
     params: tuple[float, ...]
     origin: Matrix4
     filename: str | None = None
+    mesh_path: str | None = None
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
