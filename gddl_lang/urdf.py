@@ -9,7 +9,6 @@ from __future__ import annotations
 import io
 import logging
 import os
-import re
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -20,6 +19,7 @@ from lxml import etree
 from .model import UrdfGeometry, UrdfJoint, UrdfLink, UrdfRobot
 from .packages import find_package, ros_package_path
 from .span import Span
+from .urdf_quirks import PYBULLET_GEOMETRY, Quirk, number_quirks, text_quirks, zero_size
 from .xacro_expand import expand as expand_xacro, is_xacro
 
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
@@ -92,19 +92,25 @@ def _load(path: str, args: tuple, search: tuple, stamp: tuple) -> UrdfResult:
         if args:
             quirks.append(UrdfProblem("xacro-error", "arguments are given with `with { ... }`, but this is "
                                       "not a .xacro file; they are ignored", None, "warning"))
-    data, version_quirk = _xml_version_quirk(data)
-    quirks += version_quirk
+    data, text = text_quirks(data)
+    quirks += _quirk_problems(text)
     try:
         root = etree.fromstring(data, etree.XMLParser(recover=False, remove_comments=True))
     except etree.XMLSyntaxError as err:
         line = err.lineno if err.lineno else None
         return UrdfResult(path, None, (UrdfProblem("urdf-invalid", f"not well-formed XML: {err.msg}", line),), sources)
+    numbers = number_quirks(root)
+    if numbers:   # yourdfpy reads the repaired tree
+        quirks += _quirk_problems(numbers)
+        data = etree.tostring(root)
     problems = quirks + _check_structure(root, Path(path), search)
     if is_xacro(path):   # lines of the expansion are not the xacro's: name the element instead
         problems = [p if p.code == "urdf-quirk" else UrdfProblem(p.code, f"{p.message} (in the xacro expansion)",
                                                                  None, p.severity) for p in problems]
     if any(p.code == "urdf-invalid" for p in problems):
         return UrdfResult(path, None, tuple(problems))
+    if _drop_pybullet_geometry(root):   # yourdfpy refuses them; they are ignored (urdf-quirk)
+        data = etree.tostring(root)
     try:
         robot = _lower(root, data, path, search)
     except Exception as err:  # yourdfpy raising on something we did not foresee
@@ -113,20 +119,20 @@ def _load(path: str, args: tuple, search: tuple, stamp: tuple) -> UrdfResult:
     return UrdfResult(path, robot, tuple(problems), sources)
 
 
-_XML_DECL = re.compile(rb"^(\s*<\?xml[^>]*?version\s*=\s*[\"'])([^\"']*)([\"'])")
+def _drop_pybullet_geometry(root) -> bool:
+    """Remove the <visual>/<collision> elements whose geometry is a pybullet extension."""
+    dropped = False
+    for geom in list(root.iter("geometry")):
+        shape = next(iter(geom), None)
+        owner = geom.getparent()
+        if shape is not None and shape.tag in PYBULLET_GEOMETRY and owner is not None and owner.getparent() is not None:
+            owner.getparent().remove(owner)
+            dropped = True
+    return dropped
 
 
-def _xml_version_quirk(data: bytes) -> tuple[bytes, list[UrdfProblem]]:
-    """`<?xml version="0.0"?>` (and other versions but 1.x), which libxml2 refuses and
-    urdfdom, pybullet and MuJoCo read: parsed as 1.0 (same length, so lines stay)."""
-    match = _XML_DECL.match(data)
-    if match is None or re.fullmatch(rb"1\.[0-9]+", match.group(2)):
-        return data, []
-    version = match.group(2)
-    data = data[:match.start(2)] + b"1.0" + data[match.end(2):]   # no newline inside: lines stay
-    line = data[:match.start(2)].count(b"\n") + 1
-    return data, [UrdfProblem("urdf-quirk", f"XML declaration version '{version.decode('ascii', 'replace')}' "
-                              "is not 1.0; read as 1.0, as ROS, pybullet and MuJoCo do", line, "warning")]
+def _quirk_problems(quirks: list[Quirk]) -> list[UrdfProblem]:
+    return [UrdfProblem("urdf-quirk", q.message, q.line, "warning") for q in quirks]
 
 
 def _package_folder(pkg: str, urdf: Path, search: tuple) -> str | None:
@@ -196,7 +202,9 @@ def _check_structure(root, path: Path, search: tuple = ((), ())) -> list[UrdfPro
             elif _floats(limit.get("lower"), 1) is None or _floats(limit.get("upper"), 1) is None:
                 bad(f"{label} has a non-numeric limit", limit)
             elif float(limit.get("lower")) > float(limit.get("upper")):
-                bad(f"{label} has lower limit {limit.get('lower')} above upper {limit.get('upper')}", limit)
+                problems.append(UrdfProblem("urdf-quirk", f"{label} has lower limit {limit.get('lower')} above upper "
+                                            f"{limit.get('upper')}; read as no limits, as pybullet does",
+                                            limit.sourceline, "warning"))
         axis = joint.find("axis")
         if axis is not None and jtype == "fixed":
             problems += _fixed_axis_quirk(axis, label)
@@ -222,8 +230,10 @@ def _check_origin(origin, label: str) -> list[UrdfProblem]:
     out = []
     for attr in ("xyz", "rpy"):
         if origin.get(attr) is not None and _floats(origin.get(attr), 3) is None:
+            hint = ("; it is an unexpanded xacro substitution: import the .xacro, or expand it with xacro"
+                    if "$(" in origin.get(attr) else "")
             out.append(UrdfProblem("urdf-invalid", f"{label} has origin {attr}='{origin.get(attr)}'; "
-                                   "expected three numbers", origin.sourceline))
+                                   f"expected three numbers{hint}", origin.sourceline))
     return out
 
 
@@ -260,7 +270,9 @@ def _check_geometry(geom, path: Path, search: tuple = ((), ()), packages: dict |
     if shape.tag in need:
         for attr, count in need[shape.tag]:
             values = _floats(shape.get(attr), count)
-            if values is None or any(v <= 0 for v in values):
+            if values is not None and (why := zero_size(shape.tag, attr, values)):
+                out.append(UrdfProblem("urdf-quirk", why, shape.sourceline, "warning"))
+            elif values is None or any(v <= 0 for v in values):
                 out.append(UrdfProblem("urdf-invalid", f"<{shape.tag}> needs positive {attr} "
                                        f"({count} number{'s' if count > 1 else ''}), got '{shape.get(attr)}'",
                                        shape.sourceline))
@@ -272,6 +284,9 @@ def _check_geometry(geom, path: Path, search: tuple = ((), ()), packages: dict |
             pass   # the missing package is reported once, not every mesh in it
         elif resolve_mesh(filename, path, search[0]) is None:
             out.append(UrdfProblem("urdf-mesh-missing", f"mesh '{filename}' not found", shape.sourceline))
+    elif shape.tag in PYBULLET_GEOMETRY:
+        out.append(UrdfProblem("urdf-quirk", f"<{shape.tag}> ({PYBULLET_GEOMETRY[shape.tag]}) is a pybullet "
+                               "extension of URDF; it is ignored", shape.sourceline, "warning"))
     else:
         out.append(UrdfProblem("urdf-invalid", f"unknown geometry <{shape.tag}>", shape.sourceline))
     return out
@@ -331,6 +346,8 @@ def _lower(root, data: bytes, path: str, search: tuple = ((), ())) -> UrdfRobot:
         lower = upper = None
         if limit is not None and j.type in ("revolute", "prismatic"):
             lower, upper = float(limit.lower), float(limit.upper)
+            if lower > upper:       # pybullet's "no limits" (a urdf-quirk warning)
+                lower = upper = None
         mimic = j.mimic
         joints.append(UrdfJoint(
             name=j.name, qname=f"{robot_name}.{j.name}", span=span("joint", j.name),
@@ -349,6 +366,8 @@ def _lower(root, data: bytes, path: str, search: tuple = ((), ())) -> UrdfRobot:
 def _geometry(collision, urdf: Path, package_path: tuple[str, ...] = ()) -> UrdfGeometry | None:
     g = collision.geometry
     origin = _matrix(collision.origin)
+    if any(v == 0 for v in _primitive_params(g)):
+        return None                 # zero-size primitive: no volume, no collision (urdf-quirk)
     if g.box is not None:
         return UrdfGeometry(kind="box", params=tuple(float(v) for v in g.box.size), origin=origin)
     if g.cylinder is not None:
@@ -362,3 +381,13 @@ def _geometry(collision, urdf: Path, package_path: tuple[str, ...] = ()) -> Urdf
         return UrdfGeometry(kind="mesh", params=scale, origin=origin, filename=g.mesh.filename,
                             mesh_path=str(found) if found is not None else None)
     return None
+
+
+def _primitive_params(g) -> tuple[float, ...]:
+    if g.box is not None:
+        return tuple(float(v) for v in g.box.size)
+    if g.cylinder is not None:
+        return (float(g.cylinder.radius), float(g.cylinder.length))
+    if g.sphere is not None:
+        return (float(g.sphere.radius),)
+    return ()
