@@ -144,9 +144,10 @@ def parse_sources(paths: Sequence[str], overlays: Mapping[str, str] | None = Non
 
 def analyze(roots: Sequence[str | os.PathLike] = (), overlays: Mapping[str, str] | None = None,
             files: Sequence[FileSyntax] | None = None, run_checks: bool = True,
-            cache: dict | None = None) -> Analysis:
+            cache: dict | None = None, package_path: Sequence[str] = ()) -> Analysis:
     """Analyse the workspace under `roots` (plus any overlay paths), or given parsed files:
-    a `Workspace` built in one update."""
+    a `Workspace` built in one update; `package_path` folders are searched first for the
+    packages of `package://` URIs."""
     import time
     from .workspace import Workspace
     t0 = time.perf_counter()
@@ -157,7 +158,7 @@ def analyze(roots: Sequence[str | os.PathLike] = (), overlays: Mapping[str, str]
     else:
         parsed = list(files)
     t1 = time.perf_counter()
-    workspace = Workspace(run_checks=run_checks)
+    workspace = Workspace(run_checks=run_checks, package_path=package_path)
     result = workspace.update({f.path: f for f in parsed if f.path != STDLIB_PATH}).analysis
     timings = dict(result.timings)
     timings["parse"], timings["total"] = t1 - t0, timings["total"] + t1 - t0

@@ -38,7 +38,7 @@ def cmd_check(args) -> int:
     if missing:
         print(f"gddl check: no such file or folder: {', '.join(missing)}", file=sys.stderr)
         return 2
-    analysis = analyze(args.paths)
+    analysis = analyze(args.paths, package_path=package_path(args))
     diags = list(analysis.diagnostics)
     if args.format == "json":
         json.dump([as_json(d) for d in diags], sys.stdout, indent=2)
@@ -55,12 +55,26 @@ def cmd_check(args) -> int:
     return 1 if any(d.severity == ERROR for d in diags) else 0
 
 
+def add_package_path_argument(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--package-path", action="append", default=[], metavar="FOLDERS",
+                        help="folders searched first for the packages of package:// URIs (repeat the "
+                             f"option or separate folders with '{os.pathsep}'); then ROS_PACKAGE_PATH, "
+                             "then the folders above each URDF")
+
+
+def package_path(args) -> tuple[str, ...]:
+    """The --package-path folders, absolute, in order."""
+    return tuple(str(Path(p).resolve()) for entry in getattr(args, "package_path", None) or ()
+                 for p in entry.split(os.pathsep) if p)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="gddl", description="GDDL tools: check, plan and format grasp domain definitions")
     sub = parser.add_subparsers(dest="command", required=True)
     check = sub.add_parser("check", help="analyse .gddl files or folders and print diagnostics")
     check.add_argument("paths", nargs="+", help=".gddl files or folders (every .gddl file under them)")
     check.add_argument("--format", choices=("text", "json"), default="text")
+    add_package_path_argument(check)
     check.set_defaults(func=cmd_check)
     for extension in _extensions():
         extension(sub)

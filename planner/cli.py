@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from gddl_lang.analysis import analyze
-from gddl_lang.cli import format_text
+from gddl_lang.cli import add_package_path_argument, format_text, package_path
 
 from planner.plan import PlanError, plan
 from planner.problem import Problem, ProblemError, build_problem, find_specification
@@ -39,6 +39,7 @@ def register(subparsers) -> None:
     p.add_argument("--out", help="write the ranked grasps as JSON (schema gddl-plan/1)")
     p.add_argument("--render", help="draw the best grasp to this PNG file")
     add_settings_arguments(p)
+    add_package_path_argument(p)
     p.set_defaults(func=cmd_plan)
 
 
@@ -87,7 +88,7 @@ def cmd_plan(args) -> int:
     except ValueError as err:
         print(f"gddl plan: {err}", file=sys.stderr)
         return 2
-    analysis = analyze(args.paths)
+    analysis = analyze(args.paths, package_path=package_path(args))
     if find_specification(analysis, args.spec) is None:
         built = build_problem(analysis, args.spec)
         print(f"gddl plan: {built.reason}", file=sys.stderr)

@@ -39,10 +39,11 @@ def workspace_analysis(request: dict):
     """The analysis of the server's workspace: its `files` (with the overlays' texts)."""
     overlays = request.get("overlays") or {}
     files = request.get("files")
+    package_path = tuple(request.get("package_path") or ())   # the server's gddl.packagePath
     if not isinstance(files, list):
-        return analyze(request.get("roots", ()), overlays=overlays or None)
+        return analyze(request.get("roots", ()), overlays=overlays or None, package_path=package_path)
     parsed, unreadable = parse_sources(sorted(set(map(str, files)) | set(overlays)), overlays)
-    analysis = analyze(files=parsed)
+    analysis = analyze(files=parsed, package_path=package_path)
     return with_diagnostics(analysis, unreadable) if unreadable else analysis
 
 

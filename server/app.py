@@ -176,7 +176,7 @@ class GddlServer(LanguageServer):
             project = await loop.run_in_executor(self.executor, self._build)
         except Exception as err:
             self.log_error(f"loading the workspace failed: {err}")
-            project = Workspace()
+            project = Workspace(package_path=self.package_path())
         self.project = project
         self.ready.set()
         self.flush()
@@ -190,7 +190,7 @@ class GddlServer(LanguageServer):
                 texts[path] = Path(path).read_text(encoding="utf-8")
             except (OSError, UnicodeDecodeError) as err:
                 log.warning("cannot read %s: %s", path, err)
-        project = Workspace()
+        project = Workspace(package_path=self.package_path())
         project.update(texts)
         return project
 
@@ -285,6 +285,15 @@ class GddlServer(LanguageServer):
 
     def apply_settings(self, options: Any) -> None:
         self.settings = from_options(options, self.settings)
+        if self.project is not None and self.project.package_path != self.package_path():
+            self.project.package_path = self.package_path()      # every robot is reloaded
+            self.pending_urdf |= set(self.project.importers)
+            self.schedule()
+
+    def package_path(self) -> tuple[str, ...]:
+        """The `gddl.packagePath` folders, relative ones taken from the first workspace root."""
+        base = Path(self.roots[0]) if self.roots else Path.cwd()
+        return tuple(str((base / p).expanduser().resolve()) for p in self.settings.package_path)
 
 
 def _inside(path: str, root: str) -> bool:

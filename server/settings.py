@@ -2,6 +2,7 @@
 `gddl`): the same shape as the VS Code extension's `gddl.*` settings."""
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -17,6 +18,7 @@ class Settings:
     show_report: bool = True      # open the Markdown report of a plan (window/showDocument)
     planner: tuple[tuple[str, object], ...] = ()   # planner settings (planner.settings names), validated by the job
     show_messages: bool = True    # tell a plan's outcome with window/showMessage
+    package_path: tuple[str, ...] = ()   # folders searched first for package:// packages
 
 
 def _int(value: Any, default: int, low: int, high: int) -> int:
@@ -34,6 +36,9 @@ def from_options(options: Any, base: Settings = Settings()) -> Settings:
     diagnostics = options.get("diagnostics") if isinstance(options.get("diagnostics"), dict) else {}
     plan = options.get("plan") if isinstance(options.get("plan"), dict) else {}
     exclude = options.get("exclude")
+    packages = options.get("packagePath")
+    if isinstance(packages, str):
+        packages = packages.split(os.pathsep)
     return replace(
         base,
         debounce_ms=_int(diagnostics.get("debounceMs", base.debounce_ms), base.debounce_ms, 0, 10_000),
@@ -42,6 +47,7 @@ def from_options(options: Any, base: Settings = Settings()) -> Settings:
         exclude=tuple(str(x) for x in exclude) if isinstance(exclude, list) else base.exclude,
         show_report=plan["showReport"] if isinstance(plan.get("showReport"), bool) else base.show_report,
         show_messages=plan["showMessages"] if isinstance(plan.get("showMessages"), bool) else base.show_messages,
+        package_path=tuple(str(x) for x in packages if x) if isinstance(packages, list) else base.package_path,
         planner=_planner(plan, base.planner))
 
 

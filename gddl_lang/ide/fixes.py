@@ -9,6 +9,8 @@ which the diagnostic was reported.
   there is none).
 - `affordance-not-offered`: add the affordance to the object's `offered_affordances`
   list (the member too when there is none).
+- `duplicate-declaration` of two imported robots: add `as NAME` to the later import
+  (Diagnostic.data["alias"], a name no robot has).
 
 Names are written as they resolve at the edit (completion.written_form).
 """
@@ -300,7 +302,28 @@ def _missing_affordance(analysis: Analysis, d: Diagnostic) -> list[Fix]:
     return [Fix(title, {fs.path: [edit]}, True)]
 
 
+_IMPORT_PATH = re.compile(r"import\s+(\"(\\\"|[^\"])*\"|'(\\'|[^'])*')")
+
+
+def _robot_alias(analysis: Analysis, d: Diagnostic) -> list[Fix]:
+    """A duplicate robot name: name the later import's robot with `as NAME`."""
+    alias = d.data.get("alias")
+    fs = analysis.files[d.span.path]
+    imp = next((i for i in fs.imports if i.path is not None and i.span == d.span), None)
+    if not isinstance(alias, str) or imp is None:
+        return []
+    if imp.alias_span is not None:
+        edit = TextEdit(imp.alias_span, alias)
+    else:
+        mt = _IMPORT_PATH.match(fs.text, imp.span.start)
+        if mt is None:
+            return []
+        edit = _edit(fs, mt.end(1), mt.end(1), f" as {alias}")
+    return [Fix(f"Add `as {alias}` to name this robot", {fs.path: [edit]}, True)]
+
+
 _HANDLERS = {
+    "duplicate-declaration": _robot_alias,
     "unresolved-reference": _suggestions,
     "unknown-unit": _suggestions,
     "import-not-found": _suggestions,

@@ -7,7 +7,7 @@ from lsprotocol import types as lsp
 
 from ..convert import uri_to_path
 
-WATCH = ("**/*.gddl", "**/*.urdf")
+WATCH = ("**/*.gddl", "**/*.urdf", "**/*.xacro")
 
 
 def register(server) -> None:
@@ -73,7 +73,7 @@ def register(server) -> None:
             path = uri_to_path(change.uri)
             if path is None:
                 continue
-            if path.endswith(".urdf"):
+            if path.endswith((".urdf", ".xacro")):
                 server.pending_urdf.add(path)
             elif path.endswith(".gddl") and path not in server.open_uris:
                 server.set_text(change.uri, None, None)
