@@ -47,6 +47,8 @@ CODES: dict[str, str] = {
     "main-frame-mismatch": "the main strategy's task frame is not the hand's grasp frame",
     "region-not-on-object": "a region used by the task's criteria is not a region of the object",
     "hand-cannot-perform-task": "no choice of subconfigurations sets every DOF of the hand once (algorithm 3)",
+    "link-without-collision": "a palm link or a whole digit has no collision geometry, so it cannot touch",
+    "frame-not-placed": "a region's or approach's frame is not connected by the object's Poses to its frame",
 }
 
 
