@@ -17,7 +17,8 @@ from .lower import RefUse
 from .source import FileSyntax
 
 STDLIB_NAMESPACE = "gddl.std"
-_GROUPS = {"unit": "unit", "robot": "robot", "link": "urdf", "joint": "urdf"}
+# A URDF link and a joint may share a name (urdfdom keeps them apart; pybullet_data does it).
+_GROUPS = {"unit": "unit", "robot": "robot", "link": "link", "joint": "joint"}
 
 KIND_LABELS = {
     "robot": "URDF robot", "link": "URDF link", "joint": "URDF joint", "frame": "frame",

@@ -9,6 +9,7 @@ from __future__ import annotations
 import io
 import logging
 import os
+import re
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -112,7 +113,7 @@ def _load(path: str, args: tuple, search: tuple, stamp: tuple) -> UrdfResult:
     if _drop_pybullet_geometry(root):   # yourdfpy refuses them; they are ignored (urdf-quirk)
         data = etree.tostring(root)
     try:
-        robot = _lower(root, data, path, search)
+        robot = _lower(root, data, path, search, sources if is_xacro(path) else ())
     except Exception as err:  # yourdfpy raising on something we did not foresee
         problems.append(UrdfProblem("urdf-invalid", f"cannot read the robot: {err}", None))
         robot = None
@@ -315,20 +316,24 @@ def _matrix(origin) -> tuple:
     return tuple(tuple(float(v) for v in row) for row in m)
 
 
-def _lower(root, data: bytes, path: str, search: tuple = ((), ())) -> UrdfRobot:
+def _lower(root, data: bytes, path: str, search: tuple = ((), ()),
+           xacro_sources: tuple[str, ...] = ()) -> UrdfRobot:
     import yourdfpy  # heavy import (trimesh); only needed once a URDF is valid
 
     logging.getLogger("yourdfpy").setLevel(logging.ERROR)
     parsed = yourdfpy.URDF.load(io.BytesIO(data), build_scene_graph=False, load_meshes=False,
                                 load_collision_meshes=False, build_collision_scene_graph=False,
                                 mesh_dir=str(Path(path).parent)).robot
-    lines = {("link", el.get("name")): el.sourceline for el in root.findall("link")}
-    lines.update({("joint", el.get("name")): el.sourceline for el in root.findall("joint")})
+    lines = {("link", el.get("name")): (path, el.sourceline) for el in root.findall("link")}
+    lines.update({("joint", el.get("name")): (path, el.sourceline) for el in root.findall("joint")})
+    if xacro_sources:   # lines of the expansion are no file's: find the elements in the xacro files
+        lines = _xacro_lines(xacro_sources, lines)
     robot_name = parsed.name
 
     def span(kind: str, name: str) -> Span:
-        line = (lines.get((kind, name)) or 1) - 1
-        return Span(path, 0, 0, line, 0, line, 0)
+        where, line = lines.get((kind, name)) or (path, 1)
+        line = (line or 1) - 1
+        return Span(where, 0, 0, line, 0, line, 0)
 
     links = []
     for link in parsed.links:
@@ -358,7 +363,9 @@ def _lower(root, data: bytes, path: str, search: tuple = ((), ())) -> UrdfRobot:
             offset=float(mimic.offset) if mimic is not None and mimic.offset is not None else 0.0))
     children = {j.child for j in joints}
     root_link = next((link.name for link in links if link.name not in children), None)
-    robot_span = Span(path, 0, 0, (root.sourceline or 1) - 1, 0, (root.sourceline or 1) - 1, 0)
+    robot_line = (_xacro_lines(xacro_sources[:1], {("robot", ""): (path, 1)})[("robot", "")][1]
+                  if xacro_sources else root.sourceline) or 1
+    robot_span = Span(path, 0, 0, robot_line - 1, 0, robot_line - 1, 0)
     return UrdfRobot(name=robot_name, qname=robot_name, span=robot_span, name_span=robot_span,
                      links=tuple(links), joints=tuple(joints), root=root_link)
 
@@ -391,3 +398,43 @@ def _primitive_params(g) -> tuple[float, ...]:
     if g.sphere is not None:
         return (float(g.sphere.radius),)
     return ()
+
+
+def _xacro_lines(sources: tuple[str, ...], wanted: dict) -> dict:
+    """(kind, name) -> (file, 1-based line) of `<kind name="name"` in the xacro files: the
+    first literal match, else the line of a `<kind` whose name is an expression
+    (`${ns}_hand`) that could make it, else the top file's first line."""
+    texts = []
+    for src in sources:
+        try:
+            texts.append((src, Path(src).read_text(encoding="utf-8", errors="replace").splitlines()))
+        except OSError:
+            continue
+    out = {}
+    for (kind, name), _ in wanted.items():
+        found = None
+        for src, lines in texts:
+            for number, text in enumerate(lines, 1):
+                if f"<{kind}" in text and (not name or f'name="{name}"' in text):
+                    found = (src, number)
+                    break
+            if found:
+                break
+        if found is None and name:
+            for src, lines in texts:
+                for number, text in enumerate(lines, 1):
+                    mt = re.search(rf'<{kind}\s[^>]*name="([^"]*\$\{{[^"]*)"', text)
+                    if mt and _could_make(mt.group(1), name):
+                        found = (src, number)
+                        break
+                if found:
+                    break
+        out[(kind, name)] = found or (sources[0] if sources else "", 1)
+    return out
+
+
+def _could_make(pattern: str, name: str) -> bool:
+    """Whether a xacro name like `${ns}_leftfinger` can expand to `name`."""
+    regex = "".join(".*" if part.startswith("${") else re.escape(part)
+                    for part in re.split(r"(\$\{[^}]*\})", pattern))
+    return re.fullmatch(regex, name) is not None

@@ -85,11 +85,21 @@ def expand(path: str, args: tuple[tuple[str, str], ...],
                                XacroError(f"not well-formed XML: {err}", where, getattr(err, "lineno", None)))
         except Exception as err:   # xacro raises XacroException, NameError, ... on bad input
             where = _current_file(xacro, path)
-            message = " ".join(str(err).split()) or type(err).__name__
+            message = _clean(str(err)) or type(err).__name__
             return XacroResult(None, _sources(path, xacro), XacroError(message, where, _line_of(where, message)))
         finally:
             substitution_args._eval_find = saved_find
             xacro.substitution_args_context["arg"] = {}
+
+
+def _clean(message: str) -> str:
+    """xacro's message on one line, without the exception class it prefixes and the
+    repetition it makes when it wraps its own exception."""
+    message = re.sub(r"<class '[\w.]+'>:\s*", "", " ".join(message.split()))
+    half = len(message) // 2
+    if len(message) % 2 == 1 and message[:half] == message[half + 1:]:
+        return message[:half]
+    return message
 
 
 def _current_file(xacro, default: str) -> str:

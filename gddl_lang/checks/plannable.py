@@ -35,7 +35,7 @@ def _digit_links(robot: m.UrdfRobot, root: str, tip: str) -> list[str] | None:
     joints = chain(robot, root, tip)
     if joints is None:
         return None                       # digit-chain-invalid says why
-    return [root] + [j.child for j in joints[:-1]] + _fixed_below(robot, tip)
+    return list(dict.fromkeys([root] + [j.child for j in joints[:-1]] + _fixed_below(robot, tip)))
 
 
 def check_collision_geometry(analysis, extras) -> Iterator[Diagnostic]:

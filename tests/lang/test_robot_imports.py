@@ -212,3 +212,24 @@ def test_broken_xacro_imports_are_diagnostics(tmp_path, import_text):
     diags = analyze([tmp_path]).diagnostics
     assert diags and all(d.span.path == str(tmp_path / "a.gddl") for d in diags)
     assert {d.code for d in diags} <= {"urdf-not-found", "urdf-invalid"}
+
+
+SAME_NAME = """<?xml version="1.0"?>
+<robot name="same">
+  <link name="base"/>
+  <link name="motor"><collision><geometry><sphere radius="0.01"/></geometry></collision></link>
+  <joint name="motor" type="revolute">
+    <parent link="base"/><child link="motor"/><axis xyz="0 0 1"/>
+    <limit lower="0" upper="1" effort="1" velocity="1"/>
+  </joint>
+</robot>
+"""
+
+
+def test_a_link_and_a_joint_may_share_a_name(tmp_path):
+    """As in pybullet_data's minitaur: each reference finds the kind it expects."""
+    _write(tmp_path, {"same.urdf": SAME_NAME, "a.gddl": 'import "same.urdf"\n'
+                      "r: RealRegion { origin: {o} link: same.motor }\n"})
+    analysis = analyze([tmp_path])
+    codes = [d.code for d in analysis.diagnostics]
+    assert "duplicate-declaration" not in codes and "reference-kind-mismatch" not in codes, analysis.diagnostics
