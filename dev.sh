@@ -48,6 +48,9 @@ case "${1:-}" in
   test)
     setup_python
     setup_editors
+    # The real-robot corpus (pybullet_data, rtb-data's xacro robots): PyPI wheels unpacked
+    # into .cache/ (ignored by git), once.
+    .venv/bin/python scripts/fetch_corpus.py --quiet
     .venv/bin/python -m pytest -q
     (cd vscode-extension && npm test)
     bash editors/vim/test/syntax_test.sh
