@@ -106,10 +106,10 @@ def _load(path: str, args: tuple, search: tuple, stamp: tuple) -> UrdfResult:
         data = etree.tostring(root)
     problems = quirks + _check_structure(root, Path(path), search)
     if is_xacro(path):   # lines of the expansion are not the xacro's: name the element instead
-        problems = [p if p.code == "urdf-quirk" else UrdfProblem(p.code, f"{p.message} (in the xacro expansion)",
+        problems = [p if p.code == "urdf-quirk" else UrdfProblem(p.code, _xacro_message(p.message),
                                                                  None, p.severity) for p in problems]
     if any(p.code == "urdf-invalid" for p in problems):
-        return UrdfResult(path, None, tuple(problems))
+        return UrdfResult(path, None, tuple(problems), sources)
     if _drop_pybullet_geometry(root):   # yourdfpy refuses them; they are ignored (urdf-quirk)
         data = etree.tostring(root)
     try:
@@ -118,6 +118,13 @@ def _load(path: str, args: tuple, search: tuple, stamp: tuple) -> UrdfResult:
         problems.append(UrdfProblem("urdf-invalid", f"cannot read the robot: {err}", None))
         robot = None
     return UrdfResult(path, robot, tuple(problems), sources)
+
+
+def _xacro_message(message: str) -> str:
+    if message == "the robot has no links":   # a file of macros, instantiated elsewhere
+        return ("the xacro expansion has no links: the file only defines macros; import the "
+                "file that instantiates them (often NAME.urdf.xacro)")
+    return f"{message} (in the xacro expansion)"
 
 
 def _drop_pybullet_geometry(root) -> bool:

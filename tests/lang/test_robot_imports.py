@@ -233,3 +233,9 @@ def test_a_link_and_a_joint_may_share_a_name(tmp_path):
     analysis = analyze([tmp_path])
     codes = [d.code for d in analysis.diagnostics]
     assert "duplicate-declaration" not in codes and "reference-kind-mismatch" not in codes, analysis.diagnostics
+
+
+def test_a_xacro_of_macros_only_says_which_file_to_import(tmp_path):
+    _write(tmp_path, {"parts.xacro": PARTS, "a.gddl": 'import "parts.xacro"\n'})
+    messages = [d.message for d in analyze([tmp_path]).diagnostics if d.code == "urdf-invalid"]
+    assert any("only defines macros" in m and ".urdf.xacro" in m for m in messages), messages
