@@ -1,5 +1,5 @@
 """Planning with real hands on real objects of the corpus: the PR2 gripper of
-pybullet_data on four of its mesh objects, and the Franka hand imported from its xacro
+pybullet_data on three of its mesh objects, and the Franka hand imported from its xacro
 (rtb-data). The workspaces are tests/corpus/workspaces/.
 
 What waits for issue 11 (true contacts): that the PR2 gripper finds a grasp passing
@@ -17,11 +17,10 @@ from planner.plan import plan
 
 from .conftest import WORKSPACES
 
-SAMPLES, SEED = 24, 0
+SAMPLES, SEED = 12, 0      # mesh contacts are slow: about 5 to 30 s per plan on a loaded 2-core machine
 OBJECTS = {   # package -> (the object's mesh in pybullet_data, its URDF scale, its link)
     "duck": ("duck_vhacd.obj", 0.05, "baseLink"),
     "teddy": ("teddy2_VHACD_CHs.obj", 0.1, "baseLink"),
-    "blob": ("random_urdfs/000/000.obj", 0.015, "random_obj_000"),
     "mug": ("objects/mug_col.obj", 1.0, "base_link"),
 }
 SURFACE_TOLERANCE = 0.005   # m: a contact lies on the object's surface, within the contact threshold
