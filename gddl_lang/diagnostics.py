@@ -26,6 +26,9 @@ CODES: dict[str, str] = {
     "urdf-invalid": "an imported URDF file is not valid XML or not a valid robot",
     "urdf-mesh-missing": "a URDF mesh file cannot be found",
     "path-outside-workspace": "an imported file or a mesh lies outside the workspace folders and the package path",
+    "urdf-package-not-found": "the package of a package:// URI is on no folder of the package search",
+    "urdf-quirk": "a URDF departs from the format in a way robotics tools accept; read as they do",
+    "xacro-error": "an imported .xacro file cannot be expanded",
     "internal-error": "a bug in the checker; reported instead of crashing",
     # constraint checks (thesis chapters 5 and 7.2)
     "fixed-joint-value": "a subconfiguration gives a value for a fixed joint",
@@ -45,6 +48,8 @@ CODES: dict[str, str] = {
     "main-frame-mismatch": "the main strategy's task frame is not the hand's grasp frame",
     "region-not-on-object": "a region used by the task's criteria is not a region of the object",
     "hand-cannot-perform-task": "no choice of subconfigurations sets every DOF of the hand once (algorithm 3)",
+    "link-without-collision": "a palm link or a whole digit has no collision geometry, so it cannot touch",
+    "frame-not-placed": "a region's or approach's frame is not connected by the object's Poses to its frame",
 }
 
 

@@ -28,7 +28,7 @@ def mesh_problems(robot: UrdfRobot | None, urdf_path: str, policy: PathPolicy) -
                 continue
             seen.add(g.filename)
             line = link.span.line + 1
-            path = resolve_mesh(g.filename, Path(urdf_path))
+            path = g.mesh_path or resolve_mesh(g.filename, Path(urdf_path))   # the package search first
             if path is None:
                 continue                        # reported by urdf.py as urdf-mesh-missing
             problem = mesh_problem(str(path), policy)

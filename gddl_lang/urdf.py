@@ -9,6 +9,7 @@ from __future__ import annotations
 import io
 import logging
 import os
+import re
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -18,16 +19,21 @@ from lxml import etree
 
 from .model import UrdfGeometry, UrdfJoint, UrdfLink, UrdfRobot
 from .paths import MAX_SOURCE_BYTES, Refused, read_bytes
+from .packages import find_package, ros_package_path
 from .span import Span
+from .urdf_quirks import PYBULLET_GEOMETRY, Quirk, number_quirks, text_quirks, zero_size
+from .xacro_expand import expand as expand_xacro, is_xacro
 
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
 
 
 @dataclass(frozen=True)
 class UrdfProblem:
-    code: str           # urdf-not-found, urdf-invalid, urdf-mesh-missing
+    code: str           # urdf-not-found, urdf-invalid, urdf-mesh-missing, urdf-quirk, ...
     message: str
-    line: int | None    # 1-based line in the URDF file
+    line: int | None    # 1-based line in the URDF file (or in `path` when given)
+    severity: str = "error"
+    path: str | None = None   # the file the line is in, when not the imported one (xacro includes)
 
 
 @dataclass(frozen=True)
@@ -35,39 +41,113 @@ class UrdfResult:
     path: str
     robot: UrdfRobot | None
     problems: tuple[UrdfProblem, ...]
+    sources: tuple[str, ...] = ()   # every file read: the URDF or xacro, then xacro includes
 
 
-def load(path: str) -> UrdfResult:
-    """Load `path` strictly; cached while the file's size and mtime stay the same."""
+def load(path: str, args: tuple[tuple[str, str], ...] = (), package_path: tuple[str, ...] = ()) -> UrdfResult:
+    """Load `path` strictly (a `.xacro` is expanded first with `args`); `package_path` is
+    searched for `package://` packages before ROS_PACKAGE_PATH and the URDF's ancestors
+    (gddl_lang.packages). Cached while the files read keep their size and mtime."""
     try:
         st = os.stat(path)
     except OSError:
-        return UrdfResult(path, None, (UrdfProblem("urdf-not-found", f"URDF file '{path}' does not exist", None),))
-    return _load(path, st.st_mtime_ns, st.st_size)
+        return UrdfResult(path, None, (UrdfProblem("urdf-not-found", f"URDF file '{path}' does not exist", None),),
+                          (path,))
+    search = (tuple(package_path), ros_package_path())
+    sources = _XACRO_SOURCES.get((path, args, search), (path,))
+    return _load(path, args, search, _stamp(sources) if len(sources) > 1 else ((st.st_mtime_ns, st.st_size),))
+
+
+_XACRO_SOURCES: dict = {}   # (path, args, search) -> the files its last expansion read
+
+
+def _stamp(paths: tuple[str, ...]) -> tuple:
+    out = []
+    for p in paths:
+        try:
+            st = os.stat(p)
+            out.append((st.st_mtime_ns, st.st_size))
+        except OSError:
+            out.append(None)
+    return tuple(out)
 
 
 @lru_cache(maxsize=64)
-def _load(path: str, mtime: int, size: int) -> UrdfResult:
-    try:
-        data = read_bytes(path, MAX_SOURCE_BYTES, "URDF file")   # regular files only, size-capped
-    except Refused as err:
-        return UrdfResult(path, None, (UrdfProblem("urdf-not-found", str(err), None),))
+def _load(path: str, args: tuple, search: tuple, stamp: tuple) -> UrdfResult:
+    quirks: list[UrdfProblem] = []
+    if is_xacro(path):
+        expanded = expand_xacro(path, args, lambda pkg: _package_folder(pkg, Path(path), search))
+        _XACRO_SOURCES[(path, args, search)] = expanded.sources
+        if expanded.xml is None:
+            err = expanded.error
+            return UrdfResult(path, None, (UrdfProblem("xacro-error", err.message, err.line,
+                                                       path=err.path if err.path != path else None),),
+                              expanded.sources)
+        data, sources = expanded.xml, expanded.sources
+    else:
+        try:
+            data = read_bytes(path, MAX_SOURCE_BYTES, "URDF file")   # regular files only, size-capped
+        except Refused as err:
+            return UrdfResult(path, None, (UrdfProblem("urdf-not-found", str(err), None),), (path,))
+        sources = (path,)
+        if args:
+            quirks.append(UrdfProblem("xacro-error", "arguments are given with `with { ... }`, but this is "
+                                      "not a .xacro file; they are ignored", None, "warning"))
+    data, text = text_quirks(data)
+    quirks += _quirk_problems(text)
     try:
         root = etree.fromstring(data, etree.XMLParser(recover=False, remove_comments=True))
     except etree.XMLSyntaxError as err:
         line = err.lineno if err.lineno else None
-        return UrdfResult(path, None, (UrdfProblem("urdf-invalid", f"not well-formed XML: {err.msg}", line),))
-    problems = _check_structure(root, Path(path))
-    from .urdf_values import value_problems     # numbers finite and in range
+        return UrdfResult(path, None, (UrdfProblem("urdf-invalid", f"not well-formed XML: {err.msg}", line),), sources)
+    numbers = number_quirks(root)
+    if numbers:   # yourdfpy reads the repaired tree
+        quirks += _quirk_problems(numbers)
+        data = etree.tostring(root)
+    problems = quirks + _check_structure(root, Path(path), search)
+    from .urdf_values import value_problems     # numbers finite and in range (after the repairs)
     problems += value_problems(root)
+    if is_xacro(path):   # lines of the expansion are not the xacro's: name the element instead
+        problems = [p if p.code == "urdf-quirk" else UrdfProblem(p.code, _xacro_message(p.message),
+                                                                 None, p.severity) for p in problems]
     if any(p.code == "urdf-invalid" for p in problems):
-        return UrdfResult(path, None, tuple(problems))
+        return UrdfResult(path, None, tuple(problems), sources)
+    if _drop_pybullet_geometry(root):   # yourdfpy refuses them; they are ignored (urdf-quirk)
+        data = etree.tostring(root)
     try:
-        robot = _lower(root, data, path)
+        robot = _lower(root, data, path, search, sources if is_xacro(path) else ())
     except Exception as err:  # yourdfpy raising on something we did not foresee
         problems.append(UrdfProblem("urdf-invalid", f"cannot read the robot: {err}", None))
         robot = None
-    return UrdfResult(path, robot, tuple(problems))
+    return UrdfResult(path, robot, tuple(problems), sources)
+
+
+def _xacro_message(message: str) -> str:
+    if message == "the robot has no links":   # a file of macros, instantiated elsewhere
+        return ("the xacro expansion has no links: the file only defines macros; import the "
+                "file that instantiates them (often NAME.urdf.xacro)")
+    return f"{message} (in the xacro expansion)"
+
+
+def _drop_pybullet_geometry(root) -> bool:
+    """Remove the <visual>/<collision> elements whose geometry is a pybullet extension."""
+    dropped = False
+    for geom in list(root.iter("geometry")):
+        shape = next(iter(geom), None)
+        owner = geom.getparent()
+        if shape is not None and shape.tag in PYBULLET_GEOMETRY and owner is not None and owner.getparent() is not None:
+            owner.getparent().remove(owner)
+            dropped = True
+    return dropped
+
+
+def _quirk_problems(quirks: list[Quirk]) -> list[UrdfProblem]:
+    return [UrdfProblem("urdf-quirk", q.message, q.line, "warning") for q in quirks]
+
+
+def _package_folder(pkg: str, urdf: Path, search: tuple) -> str | None:
+    found = find_package(pkg, urdf, search[0]).folder
+    return str(found) if found is not None else None
 
 
 def _floats(text: str | None, count: int) -> list[float] | None:
@@ -78,8 +158,9 @@ def _floats(text: str | None, count: int) -> list[float] | None:
     return values if len(values) == count else None
 
 
-def _check_structure(root, path: Path) -> list[UrdfProblem]:
+def _check_structure(root, path: Path, search: tuple = ((), ())) -> list[UrdfProblem]:
     problems: list[UrdfProblem] = []
+    packages: dict[str, object] = {}   # package name -> lookup, one diagnostic per missing package
 
     def bad(msg: str, el) -> None:
         problems.append(UrdfProblem("urdf-invalid", msg, el.sourceline))
@@ -98,7 +179,7 @@ def _check_structure(root, path: Path) -> list[UrdfProblem]:
             bad(f"link '{name}' is defined twice", link)
         links[name] = link
         for geom in link.iter("geometry"):
-            problems += _check_geometry(geom, path)
+            problems += _check_geometry(geom, path, search, packages)
     children: dict[str, str] = {}
     joint_names = {j.get("name") for j in root.findall("joint")}
     seen_joints: set[str] = set()
@@ -131,9 +212,13 @@ def _check_structure(root, path: Path) -> list[UrdfProblem]:
             elif _floats(limit.get("lower"), 1) is None or _floats(limit.get("upper"), 1) is None:
                 bad(f"{label} has a non-numeric limit", limit)
             elif float(limit.get("lower")) > float(limit.get("upper")):
-                bad(f"{label} has lower limit {limit.get('lower')} above upper {limit.get('upper')}", limit)
+                problems.append(UrdfProblem("urdf-quirk", f"{label} has lower limit {limit.get('lower')} above upper "
+                                            f"{limit.get('upper')}; read as no limits, as pybullet does",
+                                            limit.sourceline, "warning"))
         axis = joint.find("axis")
-        if axis is not None:
+        if axis is not None and jtype == "fixed":
+            problems += _fixed_axis_quirk(axis, label)
+        elif axis is not None:
             xyz = _floats(axis.get("xyz"), 3)
             if xyz is None or not any(xyz):
                 bad(f"{label} has axis '{axis.get('xyz')}'; expected three numbers, not all zero", axis)
@@ -155,12 +240,38 @@ def _check_origin(origin, label: str) -> list[UrdfProblem]:
     out = []
     for attr in ("xyz", "rpy"):
         if origin.get(attr) is not None and _floats(origin.get(attr), 3) is None:
+            hint = ("; it is an unexpanded xacro substitution: import the .xacro, or expand it with xacro"
+                    if "$(" in origin.get(attr) else "")
             out.append(UrdfProblem("urdf-invalid", f"{label} has origin {attr}='{origin.get(attr)}'; "
-                                   "expected three numbers", origin.sourceline))
+                                   f"expected three numbers{hint}", origin.sourceline))
     return out
 
 
-def _check_geometry(geom, path: Path) -> list[UrdfProblem]:
+def _fixed_axis_quirk(axis, label: str) -> list[UrdfProblem]:
+    """URDF ignores the axis of a fixed joint (urdfdom does not read it): any axis is
+    accepted, an unusable one with a warning."""
+    xyz = _floats(axis.get("xyz"), 3)
+    if xyz is not None and any(xyz):
+        return []
+    return [UrdfProblem("urdf-quirk", f"{label} is fixed and has axis '{axis.get('xyz')}'; "
+                        "the axis of a fixed joint is ignored", axis.sourceline, "warning")]
+
+
+def _package_found(filename: str, path: Path, search: tuple, packages: dict, out: list, line: int | None) -> bool:
+    """False for a `package://` URI whose package is not found; the first time for each
+    package, a diagnostic naming the folders searched goes to `out`."""
+    if not filename.startswith("package://"):
+        return True
+    pkg = filename[len("package://"):].partition("/")[0]
+    if pkg not in packages:
+        lookup = packages[pkg] = find_package(pkg, path, search[0])
+        if lookup.folder is None:
+            out.append(UrdfProblem("urdf-package-not-found", f"package '{pkg}' (of mesh '{filename}') not found; "
+                                   f"looked in {'; '.join(lookup.looked)}", line))
+    return packages[pkg].folder is not None
+
+
+def _check_geometry(geom, path: Path, search: tuple = ((), ()), packages: dict | None = None) -> list[UrdfProblem]:
     out = []
     shape = next(iter(geom), None)
     if shape is None:
@@ -169,7 +280,9 @@ def _check_geometry(geom, path: Path) -> list[UrdfProblem]:
     if shape.tag in need:
         for attr, count in need[shape.tag]:
             values = _floats(shape.get(attr), count)
-            if values is None or any(v <= 0 for v in values):
+            if values is not None and (why := zero_size(shape.tag, attr, values)):
+                out.append(UrdfProblem("urdf-quirk", why, shape.sourceline, "warning"))
+            elif values is None or any(v <= 0 for v in values):
                 out.append(UrdfProblem("urdf-invalid", f"<{shape.tag}> needs positive {attr} "
                                        f"({count} number{'s' if count > 1 else ''}), got '{shape.get(attr)}'",
                                        shape.sourceline))
@@ -177,23 +290,27 @@ def _check_geometry(geom, path: Path) -> list[UrdfProblem]:
         filename = shape.get("filename")
         if not filename:
             out.append(UrdfProblem("urdf-invalid", "<mesh> has no filename", shape.sourceline))
-        elif resolve_mesh(filename, path) is None:
+        elif not _package_found(filename, path, search, {} if packages is None else packages, out, shape.sourceline):
+            pass   # the missing package is reported once, not every mesh in it
+        elif resolve_mesh(filename, path, search[0]) is None:
             out.append(UrdfProblem("urdf-mesh-missing", f"mesh '{filename}' not found", shape.sourceline))
+    elif shape.tag in PYBULLET_GEOMETRY:
+        out.append(UrdfProblem("urdf-quirk", f"<{shape.tag}> ({PYBULLET_GEOMETRY[shape.tag]}) is a pybullet "
+                               "extension of URDF; it is ignored", shape.sourceline, "warning"))
     else:
         out.append(UrdfProblem("urdf-invalid", f"unknown geometry <{shape.tag}>", shape.sourceline))
     return out
 
 
-def resolve_mesh(filename: str, urdf: Path) -> Path | None:
-    """A mesh URI as a file: `package://pkg/rest` against every ancestor folder of the
-    URDF that contains `pkg` (or is named `pkg`), `file://` and relative paths."""
+def resolve_mesh(filename: str, urdf: Path, package_path: tuple[str, ...] = ()) -> Path | None:
+    """A mesh URI as a file: `package://pkg/rest` in the package found by the package
+    search (gddl_lang.packages: `package_path`, ROS_PACKAGE_PATH, above the URDF),
+    `file://` and relative paths (relative to the URDF's folder)."""
     if filename.startswith("package://"):
         pkg, _, rest = filename[len("package://"):].partition("/")
-        for folder in urdf.resolve().parents:
-            for candidate in (folder / pkg / rest, folder / rest if folder.name == pkg else None):
-                if candidate is not None and candidate.is_file():
-                    return candidate
-        return None
+        folder = find_package(pkg, urdf, package_path).folder
+        candidate = folder / rest if folder is not None else None
+        return candidate if candidate is not None and candidate.is_file() else None
     if filename.startswith("file://"):
         candidate = Path(filename[len("file://"):])
     else:
@@ -208,24 +325,28 @@ def _matrix(origin) -> tuple:
     return tuple(tuple(float(v) for v in row) for row in m)
 
 
-def _lower(root, data: bytes, path: str) -> UrdfRobot:
+def _lower(root, data: bytes, path: str, search: tuple = ((), ()),
+           xacro_sources: tuple[str, ...] = ()) -> UrdfRobot:
     import yourdfpy  # heavy import (trimesh); only needed once a URDF is valid
 
     logging.getLogger("yourdfpy").setLevel(logging.ERROR)
     parsed = yourdfpy.URDF.load(io.BytesIO(data), build_scene_graph=False, load_meshes=False,
                                 load_collision_meshes=False, build_collision_scene_graph=False,
                                 mesh_dir=str(Path(path).parent)).robot
-    lines = {("link", el.get("name")): el.sourceline for el in root.findall("link")}
-    lines.update({("joint", el.get("name")): el.sourceline for el in root.findall("joint")})
+    lines = {("link", el.get("name")): (path, el.sourceline) for el in root.findall("link")}
+    lines.update({("joint", el.get("name")): (path, el.sourceline) for el in root.findall("joint")})
+    if xacro_sources:   # lines of the expansion are no file's: find the elements in the xacro files
+        lines = _xacro_lines(xacro_sources, lines)
     robot_name = parsed.name
 
     def span(kind: str, name: str) -> Span:
-        line = (lines.get((kind, name)) or 1) - 1
-        return Span(path, 0, 0, line, 0, line, 0)
+        where, line = lines.get((kind, name)) or (path, 1)
+        line = (line or 1) - 1
+        return Span(where, 0, 0, line, 0, line, 0)
 
     links = []
     for link in parsed.links:
-        collisions = tuple(g for g in (_geometry(c) for c in link.collisions) if g is not None)
+        collisions = tuple(g for g in (_geometry(c, Path(path), search[0]) for c in link.collisions) if g is not None)
         inertial = link.inertial
         links.append(UrdfLink(name=link.name, qname=f"{robot_name}.{link.name}", span=span("link", link.name),
                               name_span=span("link", link.name), robot=robot_name, collisions=collisions,
@@ -239,6 +360,8 @@ def _lower(root, data: bytes, path: str) -> UrdfRobot:
         lower = upper = None
         if limit is not None and j.type in ("revolute", "prismatic"):
             lower, upper = float(limit.lower), float(limit.upper)
+            if lower > upper:       # pybullet's "no limits" (a urdf-quirk warning)
+                lower = upper = None
         mimic = j.mimic
         joints.append(UrdfJoint(
             name=j.name, qname=f"{robot_name}.{j.name}", span=span("joint", j.name),
@@ -249,14 +372,18 @@ def _lower(root, data: bytes, path: str) -> UrdfRobot:
             offset=float(mimic.offset) if mimic is not None and mimic.offset is not None else 0.0))
     children = {j.child for j in joints}
     root_link = next((link.name for link in links if link.name not in children), None)
-    robot_span = Span(path, 0, 0, (root.sourceline or 1) - 1, 0, (root.sourceline or 1) - 1, 0)
+    robot_line = (_xacro_lines(xacro_sources[:1], {("robot", ""): (path, 1)})[("robot", "")][1]
+                  if xacro_sources else root.sourceline) or 1
+    robot_span = Span(path, 0, 0, robot_line - 1, 0, robot_line - 1, 0)
     return UrdfRobot(name=robot_name, qname=robot_name, span=robot_span, name_span=robot_span,
                      links=tuple(links), joints=tuple(joints), root=root_link)
 
 
-def _geometry(collision) -> UrdfGeometry | None:
+def _geometry(collision, urdf: Path, package_path: tuple[str, ...] = ()) -> UrdfGeometry | None:
     g = collision.geometry
     origin = _matrix(collision.origin)
+    if any(v == 0 for v in _primitive_params(g)):
+        return None                 # zero-size primitive: no volume, no collision (urdf-quirk)
     if g.box is not None:
         return UrdfGeometry(kind="box", params=tuple(float(v) for v in g.box.size), origin=origin)
     if g.cylinder is not None:
@@ -266,5 +393,57 @@ def _geometry(collision) -> UrdfGeometry | None:
     if g.mesh is not None:
         scale = g.mesh.scale if g.mesh.scale is not None else (1.0, 1.0, 1.0)
         scale = (float(scale),) * 3 if np.isscalar(scale) else tuple(float(v) for v in scale)
-        return UrdfGeometry(kind="mesh", params=scale, origin=origin, filename=g.mesh.filename)
+        found = resolve_mesh(g.mesh.filename or "", urdf, package_path)
+        return UrdfGeometry(kind="mesh", params=scale, origin=origin, filename=g.mesh.filename,
+                            mesh_path=str(found) if found is not None else None)
     return None
+
+
+def _primitive_params(g) -> tuple[float, ...]:
+    if g.box is not None:
+        return tuple(float(v) for v in g.box.size)
+    if g.cylinder is not None:
+        return (float(g.cylinder.radius), float(g.cylinder.length))
+    if g.sphere is not None:
+        return (float(g.sphere.radius),)
+    return ()
+
+
+def _xacro_lines(sources: tuple[str, ...], wanted: dict) -> dict:
+    """(kind, name) -> (file, 1-based line) of `<kind name="name"` in the xacro files: the
+    first literal match, else the line of a `<kind` whose name is an expression
+    (`${ns}_hand`) that could make it, else the top file's first line."""
+    texts = []
+    for src in sources:
+        try:
+            texts.append((src, Path(src).read_text(encoding="utf-8", errors="replace").splitlines()))
+        except OSError:
+            continue
+    out = {}
+    for (kind, name), _ in wanted.items():
+        found = None
+        for src, lines in texts:
+            for number, text in enumerate(lines, 1):
+                if f"<{kind}" in text and (not name or f'name="{name}"' in text):
+                    found = (src, number)
+                    break
+            if found:
+                break
+        if found is None and name:
+            for src, lines in texts:
+                for number, text in enumerate(lines, 1):
+                    mt = re.search(rf'<{kind}\s[^>]*name="([^"]*\$\{{[^"]*)"', text)
+                    if mt and _could_make(mt.group(1), name):
+                        found = (src, number)
+                        break
+                if found:
+                    break
+        out[(kind, name)] = found or (sources[0] if sources else "", 1)
+    return out
+
+
+def _could_make(pattern: str, name: str) -> bool:
+    """Whether a xacro name like `${ns}_leftfinger` can expand to `name`."""
+    regex = "".join(".*" if part.startswith("${") else re.escape(part)
+                    for part in re.split(r"(\$\{[^}]*\})", pattern))
+    return re.fullmatch(regex, name) is not None
