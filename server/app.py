@@ -25,6 +25,7 @@ from gddl_lang.source import FileSyntax
 from gddl_lang.workspace import Workspace
 
 from .convert import diagnostic, path_to_uri, uri_to_path
+from .protocol import GddlProtocol
 from .positions import UTF16, Positions, span_range
 from .settings import Settings, from_options
 
@@ -34,7 +35,8 @@ VERSION = "0.1.0"
 
 class GddlServer(LanguageServer):
     def __init__(self) -> None:
-        super().__init__("gddl-lsp", VERSION, text_document_sync_kind=lsp.TextDocumentSyncKind.Incremental)
+        super().__init__("gddl-lsp", VERSION, text_document_sync_kind=lsp.TextDocumentSyncKind.Incremental,
+                         protocol_cls=GddlProtocol)
         self.settings = Settings()
         self.roots: list[str] = []
         self.project: Workspace | None = None
@@ -52,6 +54,14 @@ class GddlServer(LanguageServer):
         self.watch_dynamic = False
         self.action_providers: list = []
         self.result_providers: list = []     # path -> extra lsp.Diagnostics (plan results)
+
+    def report_server_error(self, error: Exception, source) -> None:
+        """pygls would pop up "Error in server: ..." for the user: a log line instead."""
+        log.error("%s: %s", getattr(source, "__name__", source), error)
+
+    def stop(self) -> None:
+        """Release the worker threads when the session ends (a running analysis is dropped)."""
+        self.executor.shutdown(wait=False, cancel_futures=True)
 
     # -- encoding and positions ----------------------------------------------------------
     @property
