@@ -21,6 +21,7 @@ from lsprotocol import types as lsp
 from pygls.lsp.server import LanguageServer
 
 from gddl_lang.analysis import STDLIB_PATH, Analysis
+from gddl_lang.files import read_bounded
 from gddl_lang.source import FileSyntax
 from gddl_lang.workspace import Workspace
 
@@ -31,6 +32,7 @@ from .settings import Settings, from_options
 
 log = logging.getLogger("gddl-lsp")
 VERSION = "0.1.0"
+MAX_SOURCE_BYTES = 16 * 2**20     # a .gddl file read from disk (open documents: the message cap)
 
 
 class GddlServer(LanguageServer):
@@ -202,17 +204,19 @@ class GddlServer(LanguageServer):
             project = Workspace()
         self.project = project
         self.ready.set()
-        self.flush()
-        self.publish_all()
+        try:
+            self.flush()
+            self.publish_all()
+        except Exception as err:
+            self.log_error(f"publishing the first analysis failed: {err}")
         log.info("workspace of %d files analysed in %.2f s", len(project.paths()), time.perf_counter() - started)
 
     def _build(self) -> Workspace:
         texts = {}
         for path in self.discover():
-            try:
-                texts[path] = Path(path).read_text(encoding="utf-8")
-            except (OSError, UnicodeDecodeError) as err:
-                log.warning("cannot read %s: %s", path, err)
+            text = read_source(path)
+            if text is not None:
+                texts[path] = text
         project = Workspace()
         project.update(texts)
         return project
@@ -268,7 +272,7 @@ class GddlServer(LanguageServer):
                 continue
             diags = analysis.by_path.get(path, ()) if path in analysis.files else ()
             version = self.versions.get(path)
-            extra = [d for provider in self.result_providers for d in provider(path)]
+            extra = self._extra_diagnostics(path)
             key = (diags, version, tuple((d.message, d.range.start.line) for d in extra))
             if self.published.get(path) == key:
                 continue
@@ -276,6 +280,16 @@ class GddlServer(LanguageServer):
             items = [diagnostic(d, self.range) for d in diags] + extra
             self.text_document_publish_diagnostics(lsp.PublishDiagnosticsParams(
                 uri=self.uri(path), diagnostics=items, version=version))
+
+    def _extra_diagnostics(self, path: str) -> list:
+        """The providers' diagnostics of `path`; a failing provider costs only its own."""
+        out = []
+        for provider in self.result_providers:
+            try:
+                out += provider(path)
+            except Exception as err:
+                log.warning("no plan diagnostics for %s: %s: %s", path, type(err).__name__, err)
+        return out
 
     def republish(self, path: str) -> None:
         self.published.pop(path, None)
@@ -291,7 +305,7 @@ class GddlServer(LanguageServer):
             self.versions.pop(path, None)
             disk = Path(path)
             inside = any(_inside(path, r) for r in self.roots) and not self.excluded(path)
-            text = disk.read_text(encoding="utf-8") if disk.is_file() and inside else None
+            text = read_source(path) if disk.is_file() and inside else None
         else:
             self.open_uris[path] = uri
             self.versions[path] = version
@@ -308,6 +322,16 @@ class GddlServer(LanguageServer):
 
     def apply_settings(self, options: Any) -> None:
         self.settings = from_options(options, self.settings)
+
+
+def read_source(path: str) -> str | None:
+    """A .gddl file's text from disk, or None (logged) when it is not a readable regular
+    UTF-8 file of at most MAX_SOURCE_BYTES: a FIFO or a huge file never blocks the server."""
+    try:
+        return read_bounded(path, MAX_SOURCE_BYTES).decode("utf-8")
+    except (OSError, UnicodeDecodeError) as err:
+        log.warning("cannot read %s: %s", path, err)
+        return None
 
 
 def _inside(path: str, root: str) -> bool:

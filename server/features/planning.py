@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import asyncio
 import json
+import logging
 import os
 import signal
 import sys
@@ -18,11 +19,14 @@ from lsprotocol import types as lsp
 
 from gddl_lang import model as m
 from gddl_lang.diagnostics import ERROR
+from gddl_lang.files import read_bounded
 
 from ..convert import path_to_uri, uri_to_path
 
 COMMAND = "gddl.planGrasp"
 KILL_GRACE = 0.3      # seconds between SIGTERM and SIGKILL of a cancelled plan
+MAX_RESULT_BYTES = 64 * 2**20     # a saved .gddl/results/<spec>.json
+log = logging.getLogger("gddl-lsp")
 
 
 @dataclass
@@ -239,13 +243,16 @@ def _saved_result(server, spec: m.SpecificationDecl) -> dict | None:
         return None
     server.plan_results_read.add(spec.qname)
     from planner.report import summary
-    from planner.result import read_json
+    from planner.result import from_json
     path = results_folder(server, spec.span.path) / f"{_file_name(spec.qname)}.json"
-    try:
-        plan = read_json(path)
-    except (OSError, ValueError):
+    if not path.exists():
         return None
-    done = {"event": "done", "result": str(path), "summary": summary(plan)}
+    try:   # bounded (a FIFO or a huge file does not block); malformed or too deep: skipped
+        plan = from_json(json.loads(read_bounded(path, MAX_RESULT_BYTES).decode("utf-8")))
+        done = {"event": "done", "result": str(path), "summary": summary(plan)}
+    except Exception as err:   # (RecursionError included)
+        log.warning("ignoring the saved plan result %s: %s", path, str(err)[:200] or type(err).__name__)
+        return None
     server.plan_results[spec.qname] = done
     return done
 

@@ -1,6 +1,8 @@
 """Document and workspace symbols, folding ranges, semantic tokens."""
 from __future__ import annotations
 
+import dataclasses
+
 from lsprotocol import types as lsp
 
 from gddl_lang.ide import outline
@@ -20,15 +22,20 @@ SYMBOL_KINDS = {
     "sampler": SK.Operator, "prototype": SK.Class, "template": SK.Property, "specification": SK.Class,
     "dimension": SK.TypeParameter, "unit": SK.Constant, "friction": SK.Property,
 }
+MAX_SYMBOL_DEPTH = 32     # levels of nested DocumentSymbols (JSON encoders have recursion limits)
 LEGEND = lsp.SemanticTokensLegend(token_types=list(TOKEN_TYPES), token_modifiers=list(TOKEN_MODIFIERS))
 
 
 def register(server) -> None:
-    def document_symbol(sym: outline.OutlineSymbol) -> lsp.DocumentSymbol:
+    def document_symbol(sym: outline.OutlineSymbol, depth: int = 1) -> lsp.DocumentSymbol:
+        if depth < MAX_SYMBOL_DEPTH:
+            children = [document_symbol(c, depth + 1) for c in sym.children]
+        else:   # deeper nesting is flattened here: every symbol listed, the answer serialisable
+            children = [document_symbol(c, depth) for c in _descendants(sym)]
         return lsp.DocumentSymbol(name=sym.name or "?", kind=SYMBOL_KINDS.get(sym.kind, SK.Variable),
                                   detail=sym.detail, range=server.range(sym.span),
                                   selection_range=server.range(sym.selection_span),
-                                  children=[document_symbol(c) for c in sym.children])
+                                  children=children)
 
     @server.request(lsp.TEXT_DOCUMENT_DOCUMENT_SYMBOL, default=[])
     def document_symbols(params: lsp.DocumentSymbolParams):
@@ -72,3 +79,13 @@ def register(server) -> None:
             data += [tok.line - last_line, delta_col, length, types[tok.type], mods]
             last_line, last_col = tok.line, col
         return lsp.SemanticTokens(data=data)
+
+
+def _descendants(sym) -> list:
+    """Every symbol below `sym`, depth first, as leaves (iterative: any depth)."""
+    out, stack = [], list(reversed(sym.children))
+    while stack:
+        s = stack.pop()
+        out.append(dataclasses.replace(s, children=()) if s.children else s)
+        stack.extend(reversed(s.children))
+    return out
