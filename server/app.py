@@ -28,7 +28,7 @@ from gddl_lang.workspace import Workspace
 from .convert import diagnostic, path_to_uri, uri_to_path
 from .protocol import GddlProtocol
 from .positions import UTF16, Positions, span_range
-from .settings import Settings, from_options
+from .settings import Settings, parse_options
 
 log = logging.getLogger("gddl-lsp")
 VERSION = "0.1.0"
@@ -321,7 +321,13 @@ class GddlServer(LanguageServer):
             return None
 
     def apply_settings(self, options: Any) -> None:
-        self.settings = from_options(options, self.settings)
+        self.settings, warnings = parse_options(options, self.settings)
+        if warnings:
+            log.warning("settings: %s", "; ".join(warnings))
+            try:
+                self.show_warning("GDDL settings: " + "; ".join(warnings))
+            except Exception:   # during initialize there may be no channel yet
+                pass
 
 
 def read_source(path: str) -> str | None:

@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import json
 import logging
+import uuid
+from functools import partial
 from typing import Any
 
 import cattrs
@@ -130,6 +132,27 @@ class GddlProtocol(LanguageServerProtocol):
             return
         raw = body.encode("utf-8")
         self.writer.write(b"Content-Length: %d\r\n\r\n" % len(raw) + raw)
+
+    # -- cancellation ----------------------------------------------------------------------
+    def _run_generator(self, future, *, gen, result_future):
+        """pygls's generator driver, except that cancelling a request also cancels the
+        handler it is waiting on (`workspace/executeCommand` runs the command as a task
+        of its own: without this, `$/cancelRequest` answered -32800 and the plan ran on)."""
+        if result_future.cancelled():
+            return
+        try:
+            value = future.result() if future is not None else None
+            handler, args, kwargs = gen.send(value)
+            child_id = str(uuid.uuid4())
+            self._execute_handler(child_id, handler, args=args, kwargs=kwargs,
+                                  callback=partial(self._run_generator, gen=gen, result_future=result_future))
+            child = self._request_futures.get(child_id)
+            if child is not None:
+                result_future.add_done_callback(lambda f: child.cancel() if f.cancelled() else None)
+        except StopIteration as result:
+            result_future.set_result(result.value)
+        except Exception as exc:
+            result_future.set_exception(exc)
 
     # -- lifecycle -----------------------------------------------------------------------
     @lsp_method(lsp.SHUTDOWN)

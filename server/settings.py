@@ -1,11 +1,18 @@
 """Settings the client passes (`initializationOptions`, `workspace/configuration` section
-`gddl`): the same shape as the VS Code extension's `gddl.*` settings."""
+`gddl`): the same shape as the VS Code extension's `gddl.*` settings. Every value is
+validated: a malformed one falls back to the default, one out of range to the nearest
+bound, each with a warning for the user."""
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 from typing import Any
 
 DEFAULT_EXCLUDE = ("**/node_modules/**", "**/.*/**")
+MAX_SAMPLES = 100_000          # plan samples (settings and command arguments)
+MAX_SEED = 2**31 - 1
+MAX_DEBOUNCE_MS = 10_000
+MAX_EXCLUDE = 1_000            # globs, each at most 1,000 characters
 
 
 @dataclass(frozen=True)
@@ -17,25 +24,79 @@ class Settings:
     show_report: bool = True      # open the Markdown report of a plan (window/showDocument)
 
 
-def _int(value: Any, default: int, low: int, high: int) -> int:
-    try:
-        v = int(value)
-    except (TypeError, ValueError):
-        return default
-    return min(max(v, low), high)
+DEFAULTS = Settings()
 
 
-def from_options(options: Any, base: Settings = Settings()) -> Settings:
-    """Settings from a client's JSON object; unknown or malformed values keep `base`."""
+def _int(value: Any) -> int | None:
+    """An integer: a JSON number with an integral value or a string of digits, else None."""
+    if isinstance(value, str) and value.strip().lstrip("-").isdigit() and len(value) < 20:
+        return int(value)
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return None
+    if isinstance(value, float) and not (math.isfinite(value) and value.is_integer()):
+        return None
+    return int(value)
+
+
+def parse_options(options: Any, base: Settings = DEFAULTS) -> tuple[Settings, list[str]]:
+    """Settings from a client's JSON object and what was wrong in it. Absent values keep
+    `base`; malformed ones take the default, out-of-range ones the nearest bound (one
+    warning each)."""
+    if options is None:
+        return base, []
     if not isinstance(options, dict):
-        return base
-    diagnostics = options.get("diagnostics") if isinstance(options.get("diagnostics"), dict) else {}
-    plan = options.get("plan") if isinstance(options.get("plan"), dict) else {}
-    exclude = options.get("exclude")
-    return replace(
-        base,
-        debounce_ms=_int(diagnostics.get("debounceMs", base.debounce_ms), base.debounce_ms, 0, 10_000),
-        samples=_int(plan.get("samples", base.samples), base.samples, 1, 100_000),
-        seed=_int(plan.get("seed", base.seed), base.seed, 0, 2**31 - 1),
-        exclude=tuple(str(x) for x in exclude) if isinstance(exclude, list) else base.exclude,
-        show_report=plan["showReport"] if isinstance(plan.get("showReport"), bool) else base.show_report)
+        return base, [f"the gddl settings must be an object, not {type(options).__name__}"]
+    warnings: list[str] = []
+
+    def section(name: str) -> dict:
+        value = options.get(name, {})
+        if isinstance(value, dict):
+            return value
+        warnings.append(f"gddl.{name} must be an object")
+        return {}
+
+    def number(where: dict, key: str, name: str, low: int, high: int, current: int, default: int) -> int:
+        if key not in where:
+            return current
+        value = _int(where[key])
+        if value is None:
+            warnings.append(f"gddl.{name}: {_show(where[key])} is not an integer; using {default}")
+            return default
+        if not low <= value <= high:
+            clamped = min(max(value, low), high)
+            warnings.append(f"gddl.{name}: {_show(where[key])} is outside {low}..{high}; using {clamped}")
+            return clamped
+        return value
+
+    diagnostics, plan = section("diagnostics"), section("plan")
+    changes: dict[str, Any] = {
+        "debounce_ms": number(diagnostics, "debounceMs", "diagnostics.debounceMs", 0, MAX_DEBOUNCE_MS,
+                              base.debounce_ms, DEFAULTS.debounce_ms),
+        "samples": number(plan, "samples", "plan.samples", 1, MAX_SAMPLES, base.samples, DEFAULTS.samples),
+        "seed": number(plan, "seed", "plan.seed", 0, MAX_SEED, base.seed, DEFAULTS.seed),
+    }
+    if "showReport" in plan:
+        if isinstance(plan["showReport"], bool):
+            changes["show_report"] = plan["showReport"]
+        else:
+            warnings.append(f"gddl.plan.showReport: {_show(plan['showReport'])} is not true or false; using true")
+            changes["show_report"] = DEFAULTS.show_report
+    if "exclude" in options:
+        exclude = options["exclude"]
+        if isinstance(exclude, list) and len(exclude) <= MAX_EXCLUDE and \
+                all(isinstance(g, str) and 0 < len(g) <= 1000 and "\0" not in g for g in exclude):
+            changes["exclude"] = tuple(exclude)
+        else:
+            warnings.append("gddl.exclude must be a list of glob strings; using the default")
+            changes["exclude"] = DEFAULTS.exclude
+    return replace(base, **changes), warnings
+
+
+def from_options(options: Any, base: Settings = DEFAULTS) -> Settings:
+    """`parse_options` without the warnings."""
+    return parse_options(options, base)[0]
+
+
+def _show(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 40 else text[:37] + "..."

@@ -22,6 +22,7 @@ from gddl_lang.diagnostics import ERROR
 from gddl_lang.files import read_bounded
 
 from ..convert import path_to_uri, uri_to_path
+from ..settings import MAX_SAMPLES, MAX_SEED
 
 COMMAND = "gddl.planGrasp"
 KILL_GRACE = 0.3      # seconds between SIGTERM and SIGKILL of a cancelled plan
@@ -35,6 +36,7 @@ class Run:
     process: asyncio.subprocess.Process | None = None
     cancelled: bool = False
     events: list = field(default_factory=list)
+    ended: asyncio.Event = field(default_factory=asyncio.Event)   # its processes are gone
 
 
 def register(server) -> None:
@@ -108,10 +110,17 @@ async def run_plan(server, arg) -> dict:
         where = f"{Path(first.span.path).name}:{first.span.line + 1}"
         return outcome(server, "refused", f"'{spec.name}' has {len(errors)} error(s) to fix before planning; "
                        f"first: {where}: {first.message}", level=lsp.MessageType.Warning)
+    running = server.plans.get(spec.qname)
+    if running is not None and running.cancelled:   # cancelled, still stopping its processes
+        try:
+            await asyncio.wait_for(running.ended.wait(), 2 * KILL_GRACE + 1)
+        except asyncio.TimeoutError:
+            pass
     if spec.qname in server.plans:
         return outcome(server, "refused", f"a plan of '{spec.name}' is already running", level=lsp.MessageType.Warning)
-    samples = max(1, _int(arg.get("samples"), server.settings.samples))
-    seed = max(0, _int(arg.get("seed"), server.settings.seed))
+    # capped like the settings (10**12 samples would be a MemoryError in the planner)
+    samples = min(max(1, _int(arg.get("samples"), server.settings.samples)), MAX_SAMPLES)
+    seed = min(max(0, _int(arg.get("seed"), server.settings.seed)), MAX_SEED)
     folder = results_folder(server, path)
     out, report = folder / f"{_file_name(spec.qname)}.json", folder / f"{_file_name(spec.qname)}.md"
     run = Run(spec.qname)
@@ -129,6 +138,7 @@ async def run_plan(server, arg) -> dict:
             "samples": samples, "seed": seed, "out": str(out), "report": str(report)})
     finally:
         server.plans.pop(spec.qname, None)
+        run.ended.set()
         _refresh_lenses(server)
     return _finish(server, spec, run, done, token if progress else None)
 
@@ -172,6 +182,8 @@ async def _execute(server, run: Run, token, request: dict) -> dict | None:
         run.cancelled = True
         if run.process is not None:
             await _kill(run.process)
+        if token:
+            server.work_done_progress.end(token, lsp.WorkDoneProgressEnd(message="cancelled"))
         raise
     finally:
         os.unlink(request_path)
@@ -309,7 +321,7 @@ def _show_document_supported(server) -> bool:
 def _int(value, default: int) -> int:
     try:
         return int(value) if value is not None else default
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):     # (1e999 is infinite)
         return default
 
 

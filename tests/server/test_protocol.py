@@ -169,3 +169,19 @@ def test_end_of_input_ends_the_server():
         assert client.exit_code() == 1          # gone without shutdown
     finally:
         client.close()
+
+
+def test_an_infinite_setting_is_a_warning_not_a_failed_initialize():
+    client = RawClient()
+    try:
+        body = (b'{"jsonrpc": "2.0", "id": 1, "method": "initialize", "params": {"processId": null, '
+                b'"rootUri": null, "capabilities": {}, "initializationOptions": {"diagnostics": {"debounceMs": 1e999}}}}')
+        client.send(frame(body))
+        assert "capabilities" in client.response(1)["result"]
+        client.notify("initialized", {})
+        assert "result" in client.call("workspace/symbol", {"query": ""})
+        warnings = [m["params"]["message"] for m in client.seen if m.get("method") == "window/showMessage"]
+        assert any("debounceMs" in w for w in warnings), client.seen
+    finally:
+        client.close()
+    assert b"Traceback" not in client.stderr

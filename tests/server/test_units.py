@@ -5,7 +5,7 @@ import pytest
 from lsprotocol import types as lsp
 
 from server.positions import UTF8, UTF16, UTF32, Positions, column_to_units, units_to_column
-from server.settings import Settings, from_options
+from server.settings import Settings, from_options, parse_options
 
 LINE = 'a: "ü😀✓" b'      # ü: 1 UTF-16 unit / 2 bytes; 😀: 2 units / 4 bytes; ✓: 1 unit / 3 bytes
 
@@ -43,6 +43,25 @@ def test_settings_from_client_options():
     assert from_options({"plan": {"samples": "many"}, "diagnostics": "fast"}) == Settings()
     assert from_options(None, s) == s
     assert from_options({"diagnostics": {"debounceMs": -5}}).debounce_ms == 0
+
+
+@pytest.mark.parametrize("options,field,expected", [
+    ({"diagnostics": {"debounceMs": 1e999}}, "debounce_ms", 300),          # infinite (json: 1e999)
+    ({"diagnostics": {"debounceMs": float("nan")}}, "debounce_ms", 300),
+    ({"diagnostics": {"debounceMs": 2.5}}, "debounce_ms", 300),
+    ({"diagnostics": {"debounceMs": 10**30}}, "debounce_ms", 10_000),
+    ({"plan": {"samples": 10**12}}, "samples", 100_000),
+    ({"plan": {"samples": True}}, "samples", 200),
+    ({"plan": {"seed": [1]}}, "seed", 0),
+    ({"plan": {"showReport": "yes"}}, "show_report", True),
+    ({"exclude": "**/x/**"}, "exclude", ("**/node_modules/**", "**/.*/**")),
+    ({"exclude": [3]}, "exclude", ("**/node_modules/**", "**/.*/**")),
+])
+def test_every_setting_is_validated_with_a_warning(options, field, expected):
+    base = Settings(debounce_ms=50, samples=7, seed=3, exclude=("a",), show_report=False)
+    settings, warnings = parse_options(options, base)
+    assert getattr(settings, field) == expected and len(warnings) == 1, warnings
+    assert options and all("gddl." in w for w in warnings)
 
 
 def test_vscode_extension_declares_the_servers_custom_token_types():

@@ -1,0 +1,91 @@
+"""`$/cancelRequest` of a running `gddl.planGrasp` at 20 seeded random delays: each time
+the planner's processes are gone within a second, and the next plan of the same
+specification starts (it is not "already running")."""
+from __future__ import annotations
+
+import json
+import os
+import random
+import time
+
+import pytest
+
+from .conftest import copy_examples
+from .rawclient import RawClient
+
+SPEC = "sdh_spray_with_spray_bottle"
+
+
+def descendants(pid: int) -> set[int]:
+    """Every live process below `pid` (from /proc: parent links)."""
+    parents = {}
+    for entry in os.listdir("/proc"):
+        if entry.isdigit():
+            try:
+                stat = open(f"/proc/{entry}/stat", "rb").read()
+            except OSError:
+                continue
+            fields = stat[stat.rfind(b")") + 2:].split()
+            if fields[0] != b"Z":
+                parents[int(entry)] = int(fields[1])
+    out, frontier = set(), {pid}
+    while frontier:
+        frontier = {p for p, parent in parents.items() if parent in frontier} - out
+        out |= frontier
+    return out
+
+
+@pytest.fixture(scope="module")
+def planner_server(tmp_path_factory):
+    root = copy_examples(tmp_path_factory.mktemp("cancel")).resolve()
+    client = RawClient()
+    client.initialize(root)
+    yield client, root
+    client.close()
+    assert b"Traceback" not in client.stderr, client.stderr.decode(errors="replace")[-3000:]
+
+
+def plan(client: RawClient, root, samples: int) -> int:
+    uri = (root / "spray_bottle" / "prototype.gddl").as_uri()
+    return client.request("workspace/executeCommand", {
+        "command": "gddl.planGrasp", "arguments": [{"uri": uri, "name": SPEC, "samples": samples, "seed": 0}]})
+
+
+def test_cancel_request_ends_the_planner_and_unlocks_the_specification(planner_server):
+    client, root = planner_server
+    rng = random.Random(18)
+    server_pid = client.proc.pid
+    for delay in sorted(rng.uniform(0, 1.2) for _ in range(20)):
+        msg_id = plan(client, root, 5000)
+        time.sleep(delay)
+        client.notify("$/cancelRequest", {"id": msg_id})
+        cancelled_at = time.monotonic()
+        reply = client.response(msg_id, timeout=30)
+        assert reply.get("error", {}).get("code") == -32800 or reply["result"]["status"] == "cancelled", reply
+        while descendants(server_pid):
+            assert time.monotonic() - cancelled_at < 1.0, f"planner processes still run {delay:.2f} s in"
+            time.sleep(0.02)
+    reply = client.response(plan(client, root, 3), timeout=120)
+    assert reply["result"]["status"] == "done", reply
+    assert not descendants(server_pid)
+
+
+def test_samples_in_command_arguments_are_capped(planner_server):
+    """10**12 samples reach the planner as the settings' maximum (the job's request file)."""
+    from server.settings import MAX_SAMPLES
+    client, root = planner_server
+    msg_id = plan(client, root, 10**12)
+    deadline, request = time.monotonic() + 30, None
+    while request is None:
+        assert time.monotonic() < deadline, "no plan job started"
+        for pid in descendants(client.proc.pid):
+            try:
+                argv = open(f"/proc/{pid}/cmdline", "rb").read().split(b"\0")
+                if b"planner.job" in argv:
+                    request = json.loads(open(argv[argv.index(b"planner.job") + 1], "rb").read())
+            except (OSError, ValueError, IndexError):
+                continue
+        time.sleep(0.02)
+    client.notify("$/cancelRequest", {"id": msg_id})
+    client.response(msg_id, timeout=30)
+    assert request["samples"] == MAX_SAMPLES
