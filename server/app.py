@@ -27,6 +27,7 @@ from gddl_lang.workspace import Workspace
 
 from .convert import diagnostic, path_to_uri, uri_to_path
 from .protocol import GddlProtocol
+from .text import analysed_text
 from .positions import UTF16, Positions, span_range
 from .settings import Settings, parse_options
 
@@ -47,6 +48,7 @@ class GddlServer(LanguageServer):
         self.pending_urdf: set[str] = set()
         self.versions: dict[str, int | None] = {}      # open documents: path -> version analysed
         self.open_uris: dict[str, str] = {}            # path -> the client's URI
+        self.texts: dict[str, str] = {}                # URI -> open document's text, as the client has it
         self.last_good: dict[str, Analysis] = {}       # path -> last analysis without syntax errors there
         self.published: dict[str, tuple] = {}
         self._timer: asyncio.TimerHandle | None = None
@@ -311,6 +313,14 @@ class GddlServer(LanguageServer):
             self.versions[path] = version
         self.pending[path] = text
         return path
+
+    def document_text(self, uri: str) -> str | None:
+        """An open document's text as the analysis reads it (`server/text.py`)."""
+        text = self.texts.get(uri)
+        if text is None:
+            doc = self.workspace_document(uri)
+            text = doc.source if doc is not None else None
+        return analysed_text(text) if text is not None else None
 
     def workspace_document(self, uri: str):
         """pygls's document (it applies incremental changes in the negotiated encoding)."""

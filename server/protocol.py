@@ -154,6 +154,19 @@ class GddlProtocol(LanguageServerProtocol):
         except Exception as exc:
             result_future.set_exception(exc)
 
+    # -- documents -------------------------------------------------------------------------
+    @lsp_method(lsp.TEXT_DOCUMENT_DID_CHANGE)
+    def lsp_text_document__did_change(self, params):
+        """pygls's copy of the document is kept for code that reads it, but a change it
+        cannot apply no longer keeps the server's own handler from running."""
+        try:
+            for change in params.content_changes:
+                self.workspace.update_text_document(params.text_document, change)
+        except Exception as err:
+            log.warning("pygls could not apply a change to %s: %s", params.text_document.uri, err)
+        if (user_handler := self.fm.features.get(lsp.TEXT_DOCUMENT_DID_CHANGE)) is not None:
+            yield user_handler, (params,), None
+
     # -- lifecycle -----------------------------------------------------------------------
     @lsp_method(lsp.SHUTDOWN)
     def lsp_shutdown(self, *args):

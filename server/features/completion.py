@@ -21,10 +21,9 @@ def register(server) -> None:
                     default=lsp.CompletionList(is_incomplete=False, items=[]), fresh=False)
     def completion(params: lsp.CompletionParams):
         path = uri_to_path(params.text_document.uri)
-        doc = server.workspace_document(params.text_document.uri)
-        if path is None or doc is None:
+        text = server.document_text(params.text_document.uri)
+        if path is None or text is None:
             return lsp.CompletionList(is_incomplete=False, items=[])
-        text = doc.source
         positions = Positions(text, server.encoding)
         offset = positions.offset(params.position)
         analysis = server.analysis_for_completion(path)

@@ -2,10 +2,14 @@
 from __future__ import annotations
 
 import asyncio
+import logging
 
 from lsprotocol import types as lsp
 
 from ..convert import uri_to_path
+from ..text import analysed_text, apply_changes
+
+log = logging.getLogger("gddl-lsp")
 
 WATCH = ("**/*.gddl", "**/*.urdf")
 
@@ -47,17 +51,23 @@ def register(server) -> None:
     @server.feature(lsp.TEXT_DOCUMENT_DID_OPEN)
     def did_open(params: lsp.DidOpenTextDocumentParams) -> None:
         doc = params.text_document
-        if server.set_text(doc.uri, doc.text, doc.version) is not None and server.ready.is_set():
+        server.texts[doc.uri] = doc.text
+        if server.set_text(doc.uri, analysed_text(doc.text), doc.version) is not None and server.ready.is_set():
             server.flush()      # an opened file is shown checked at once
 
     @server.feature(lsp.TEXT_DOCUMENT_DID_CHANGE)
     def did_change(params: lsp.DidChangeTextDocumentParams) -> None:
-        doc = server.workspace_document(params.text_document.uri)
-        if doc is not None and server.set_text(doc.uri, doc.source, params.text_document.version) is not None:
+        uri = params.text_document.uri
+        text = server.texts.get(uri)
+        if text is None:
+            return log.warning("didChange of %s, which is not open", uri)
+        server.texts[uri] = text = apply_changes(text, params.content_changes, server.encoding)
+        if server.set_text(uri, analysed_text(text), params.text_document.version) is not None:
             server.schedule()
 
     @server.feature(lsp.TEXT_DOCUMENT_DID_CLOSE)
     def did_close(params: lsp.DidCloseTextDocumentParams) -> None:
+        server.texts.pop(params.text_document.uri, None)
         if server.set_text(params.text_document.uri, None, None) is not None:
             server.schedule()
 
