@@ -79,3 +79,58 @@ def test_tcp_port():
     finally:
         proc.kill()
         proc.wait()
+
+
+def connect(port: int) -> socket.socket:
+    deadline = time.monotonic() + 30
+    while True:
+        try:
+            return socket.create_connection(("127.0.0.1", port), timeout=10)
+        except OSError:
+            assert time.monotonic() < deadline, "the server does not listen"
+            time.sleep(0.1)
+
+
+def test_tcp_serves_one_client_and_refuses_a_second_clearly():
+    port = free_port()
+    proc = subprocess.Popen([sys.executable, "-m", "server.main", "--tcp", "--port", str(port)], cwd=ROOT,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    try:
+        first = connect(port)
+        first.sendall(frame(INIT))
+        stream = first.makefile("rb")
+        assert read_frame(stream)["id"] == 1
+        second = socket.create_connection(("127.0.0.1", port), timeout=10)
+        refusal = read_frame(second.makefile("rb"))
+        assert refusal["error"]["code"] == -32600 and "one client" in refusal["error"]["message"]
+        second.close()
+        # the first session is untouched: it still gets its own answers
+        first.sendall(frame({"id": 2, "method": "shutdown"}))
+        assert read_frame(stream) == {"jsonrpc": "2.0", "id": 2, "result": None}
+        first.sendall(frame({"method": "exit"}))
+        assert proc.wait(timeout=30) == 0
+        first.close()
+    finally:
+        proc.kill()
+        proc.wait(timeout=10)
+    assert b"Traceback" not in proc.stderr.read()
+
+
+def run_cli(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "server.main", *args], cwd=ROOT, capture_output=True,
+                          text=True, timeout=60)
+
+
+def test_bad_command_lines_are_one_line_errors_with_exit_2(tmp_path):
+    with socket.socket() as busy:
+        busy.bind(("127.0.0.1", 0))
+        busy.listen()
+        in_use = str(busy.getsockname()[1])
+        cases = [("--tcp", "--port", "99999"), ("--tcp", "--port", "-1"), ("--tcp", "--port", "x"),
+                 ("--tcp", "--port", in_use), ("--tcp", "--host", "no-such-host.invalid", "--port", "2088"),
+                 ("--log-file", str(tmp_path / "missing" / "dir" / "log"))]
+        for args in cases:
+            out = run_cli(*args)
+            assert out.returncode == 2, (args, out.stderr)
+            assert "Traceback" not in out.stderr and out.stderr.strip(), (args, out.stderr)
+            assert "gddl-lsp" in out.stderr.strip().splitlines()[-1], (args, out.stderr)
