@@ -22,7 +22,7 @@ from pygls.lsp.server import LanguageServer
 
 from gddl_lang.analysis import STDLIB_PATH, Analysis
 from gddl_lang.files import read_bounded
-from gddl_lang.source import FileSyntax
+from gddl_lang.source import FileSyntax, parse_file
 from gddl_lang.workspace import Workspace
 
 from .convert import diagnostic, path_to_uri, uri_to_path
@@ -33,6 +33,8 @@ from .settings import Settings, parse_options
 
 log = logging.getLogger("gddl-lsp")
 VERSION = "0.1.0"
+FRESH_WAIT = 5.0      # seconds a query waits for the analysis of its own document's edits
+OTHER_WAIT = 0.05     # ... and of edits in other files (then: the last analysis)
 MAX_SOURCE_BYTES = 16 * 2**20     # a .gddl file read from disk (open documents: the message cap)
 
 
@@ -54,6 +56,9 @@ class GddlServer(LanguageServer):
         self._timer: asyncio.TimerHandle | None = None
         self._positions: dict[int, tuple[FileSyntax, Positions]] = {}
         self.executor = ThreadPoolExecutor(max_workers=1, thread_name_prefix="gddl-load")
+        self._parsing: asyncio.Future | None = None    # the parse of the edits being analysed
+        self._in_flight: set[str] = set()              # their paths
+        self._settled = asyncio.Event()                # set (and replaced) after each analysis
         self.last_update_seconds = 0.0
         self.watch_dynamic = False
         self.action_providers: list = []
@@ -139,9 +144,9 @@ class GddlServer(LanguageServer):
                     yield self._wait_ready, (), None
                 if not self.ready.is_set():
                     return default
+                if fresh and self.unsettled():
+                    yield self.settle, (_document_path(params),), None
                 try:
-                    if fresh and (self.pending or self.pending_urdf):
-                        self.flush()
                     return fn(params)
                 except Exception as err:   # never let one request take the server down
                     self.log_error(f"{method} failed: {type(err).__name__}: {err}")
@@ -240,24 +245,72 @@ class GddlServer(LanguageServer):
             self.log_error(f"analysis failed: {err}")
 
     def flush(self) -> None:
-        """Apply pending edits to the workspace and publish what changed."""
-        if self.project is None or not (self.pending or self.pending_urdf):
+        """Start analysing the pending edits: parsing (the slow part: seconds for a 1 MB
+        file) runs in the worker thread, the incremental update and publishing on the
+        loop when it is done. While one analysis runs, edits wait for the next."""
+        if self.project is None or self._parsing is not None or not (self.pending or self.pending_urdf):
             return
         if self._timer is not None:
             self._timer.cancel()
             self._timer = None
-        log.debug("flushing %d changes", len(self.pending))
+        log.debug("analysing %d changes", len(self.pending))
         changes, self.pending = self.pending, {}
         urdf, self.pending_urdf = self.pending_urdf, set()
+        self._in_flight = set(changes) | urdf
         started = time.perf_counter()
-        update = self.project.update(changes, urdf_changed=urdf)
-        self.last_update_seconds = time.perf_counter() - started
-        analysis = update.analysis
-        for path in changes:
-            fs = analysis.files.get(path)
-            if fs is not None and not any(d.code == "syntax-error" for d in fs.diagnostics):
-                self.last_good[path] = analysis
-        self.publish(set(update.changed) | set(changes))
+        self._parsing = asyncio.get_running_loop().run_in_executor(self.executor, _parse_all, changes)
+        self._parsing.add_done_callback(lambda future: self._analysed(changes, urdf, future, started))
+
+    def _analysed(self, changes: dict, urdf: set, future, started: float) -> None:
+        """The parse is done: update the workspace (on the loop) and publish."""
+        self._parsing = None
+        try:
+            try:
+                parsed = future.result()
+            except BaseException as err:     # (the executor shut down with the session)
+                log.warning("parsing was interrupted: %s", type(err).__name__)
+                parsed = changes
+            update = self.project.update(parsed, urdf_changed=urdf)
+            self.last_update_seconds = time.perf_counter() - started
+            analysis = update.analysis
+            for path in changes:
+                fs = analysis.files.get(path)
+                if fs is not None and not any(d.code == "syntax-error" for d in fs.diagnostics):
+                    self.last_good[path] = analysis
+            self.publish(set(update.changed) | set(changes))
+        except Exception as err:
+            self.log_error(f"analysis failed: {err}")
+        finally:
+            self._in_flight = set()
+            self._settled.set()
+            self._settled = asyncio.Event()
+            if self.pending or self.pending_urdf:
+                self.flush()
+
+    def unsettled(self) -> bool:
+        """Whether edits are waiting for analysis or being analysed."""
+        return bool(self.pending or self.pending_urdf or self._parsing is not None)
+
+    async def settle(self, path: str | None = None, limit: float | None = None) -> None:
+        """Wait until the analysis has the client's text: up to `limit` seconds (default:
+        FRESH_WAIT when `path` itself was edited, OTHER_WAIT when only other files were,
+        so a query in one file never waits long for a large edit elsewhere); after that
+        the answer comes from the last analysis."""
+        deadline = time.monotonic()
+        while self.unsettled():
+            if limit is None:
+                mine = path is None or path in self.pending or path in self._in_flight
+                wait = FRESH_WAIT if mine else OTHER_WAIT
+            else:
+                wait = limit
+            left = deadline + wait - time.monotonic()
+            if left <= 0:
+                return
+            self.flush()
+            try:
+                await asyncio.wait_for(asyncio.shield(self._settled.wait()), left)
+            except asyncio.TimeoutError:
+                return
 
     def publish_all(self) -> None:
         if self.analysis is not None:
@@ -338,6 +391,17 @@ class GddlServer(LanguageServer):
                 self.show_warning("GDDL settings: " + "; ".join(warnings))
             except Exception:   # during initialize there may be no channel yet
                 pass
+
+
+def _parse_all(changes: dict) -> dict:
+    """Parse each new text (in the worker thread: parsing is pure)."""
+    return {path: parse_file(text, path) if isinstance(text, str) else text for path, text in changes.items()}
+
+
+def _document_path(params) -> str | None:
+    """The path of the document a request is about (None: none or not a file)."""
+    doc = getattr(params, "text_document", None)
+    return uri_to_path(doc.uri) if doc is not None and isinstance(getattr(doc, "uri", None), str) else None
 
 
 def read_source(path: str) -> str | None:

@@ -96,7 +96,7 @@ async def run_plan(server, arg) -> dict:
     if not isinstance(arg, dict) or not isinstance(arg.get("name"), str):
         return outcome(server, "refused", f"{COMMAND} needs {{uri, name}}", level=lsp.MessageType.Error)
     await server._wait_ready()
-    server.flush()
+    await server.settle(limit=60)       # the analysis has every edit before planning
     analysis = server.analysis
     path = uri_to_path(arg["uri"]) if isinstance(arg.get("uri"), str) else None
     spec = _find(analysis, arg["name"], path)
