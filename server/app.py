@@ -10,6 +10,7 @@ from __future__ import annotations
 import asyncio
 import fnmatch
 import functools
+import gc
 import logging
 import time
 import traceback
@@ -34,7 +35,9 @@ from .settings import Settings, parse_options
 log = logging.getLogger("gddl-lsp")
 VERSION = "0.1.0"
 FRESH_WAIT = 5.0      # seconds a query waits for the analysis of its own document's edits
-OTHER_WAIT = 0.05     # ... and of edits in other files (then: the last analysis)
+OTHER_WAIT = 0.02     # ... and of edits in other files (then: the last analysis)
+IDLE_GC = 5.0         # seconds without analysis before a full garbage collection
+FULL_GC_PERIOD = 10.0  # seconds between full collections while analyses follow each other
 MAX_SOURCE_BYTES = 16 * 2**20     # a .gddl file read from disk (open documents: the message cap)
 
 
@@ -54,11 +57,13 @@ class GddlServer(LanguageServer):
         self.last_good: dict[str, Analysis] = {}       # path -> last analysis without syntax errors there
         self.published: dict[str, tuple] = {}
         self._timer: asyncio.TimerHandle | None = None
-        self._positions: dict[int, tuple[FileSyntax, Positions]] = {}
+        self._positions: dict[str, tuple[FileSyntax, Positions]] = {}
         self.executor = ThreadPoolExecutor(max_workers=1, thread_name_prefix="gddl-load")
         self._parsing: asyncio.Future | None = None    # the parse of the edits being analysed
         self._in_flight: set[str] = set()              # their paths
         self._settled = asyncio.Event()                # set (and replaced) after each analysis
+        self._gc_timer: asyncio.TimerHandle | None = None
+        self._last_gc = time.monotonic()
         self.last_update_seconds = 0.0
         self.watch_dynamic = False
         self.action_providers: list = []
@@ -85,12 +90,12 @@ class GddlServer(LanguageServer):
         fs = analysis.files.get(path) if analysis is not None else None
         if fs is None:
             return None
-        cached = self._positions.get(id(fs))
+        cached = self._positions.get(path)
         if cached is None or cached[0] is not fs:
-            if len(self._positions) > 512:
-                self._positions.clear()
+            # one entry per file, for its current text: keyed by text version, the cache
+            # kept up to 512 old texts (and their syntax trees) alive, 1.5 MB per edit of a 28 KB file
             cached = (fs, Positions(fs.text, self.encoding, fs.index))
-            self._positions[id(fs)] = cached
+            self._positions[path] = cached
         return cached[1]
 
     def range(self, span) -> lsp.Range:
@@ -210,6 +215,7 @@ class GddlServer(LanguageServer):
             self.log_error(f"loading the workspace failed: {err}")
             project = Workspace()
         self.project = project
+        gc.freeze()     # the workspace as loaded: never scanned by the collector again
         self.ready.set()
         try:
             self.flush()
@@ -282,10 +288,25 @@ class GddlServer(LanguageServer):
             self.log_error(f"analysis failed: {err}")
         finally:
             self._in_flight = set()
+            self._idle_gc()
             self._settled.set()
             self._settled = asyncio.Event()
             if self.pending or self.pending_urdf:
                 self.flush()
+
+    def _idle_gc(self) -> None:
+        """Full collections (the thresholds set in `server/transport.py` make them rare):
+        IDLE_GC seconds after the last analysis, and after an analysis when the last one
+        is FULL_GC_PERIOD old (so cyclic garbage cannot pile up while the user types)."""
+        if self._gc_timer is not None:
+            self._gc_timer.cancel()
+        if time.monotonic() - self._last_gc > FULL_GC_PERIOD:
+            self._collect()
+        self._gc_timer = asyncio.get_running_loop().call_later(IDLE_GC, self._collect)
+
+    def _collect(self) -> None:
+        self._last_gc = time.monotonic()
+        gc.collect()
 
     def unsettled(self) -> bool:
         """Whether edits are waiting for analysis or being analysed."""

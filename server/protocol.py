@@ -133,6 +133,17 @@ class GddlProtocol(LanguageServerProtocol):
         raw = body.encode("utf-8")
         self.writer.write(b"Content-Length: %d\r\n\r\n" % len(raw) + raw)
 
+    # -- handlers --------------------------------------------------------------------------
+    def _execute_handler(self, msg_id, handler, callback, args=None, kwargs=None):
+        """pygls's, plus: a finished handler's future is forgotten. pygls removes only
+        requests' futures, so every notification (each didChange: its generator, params
+        and text) stayed referenced for the whole session."""
+        super()._execute_handler(msg_id, handler, callback, args, kwargs)
+        future = self._request_futures.get(msg_id)
+        if future is not None:
+            future.add_done_callback(lambda f: self._request_futures.pop(msg_id, None)
+                                     if self._request_futures.get(msg_id) is f else None)
+
     # -- cancellation ----------------------------------------------------------------------
     def _run_generator(self, future, *, gen, result_future):
         """pygls's generator driver, except that cancelling a request also cancels the
@@ -157,15 +168,18 @@ class GddlProtocol(LanguageServerProtocol):
     # -- documents -------------------------------------------------------------------------
     @lsp_method(lsp.TEXT_DOCUMENT_DID_CHANGE)
     def lsp_text_document__did_change(self, params):
-        """pygls's copy of the document is kept for code that reads it, but a change it
-        cannot apply no longer keeps the server's own handler from running."""
-        try:
-            for change in params.content_changes:
-                self.workspace.update_text_document(params.text_document, change)
-        except Exception as err:
-            log.warning("pygls could not apply a change to %s: %s", params.text_document.uri, err)
+        """The server applies the change to its own copy (`server/text.py`) first; pygls's
+        copy, kept for code that reads it, then takes that text whole (O(1), where
+        pygls's own incremental update re-splits the document at every change)."""
         if (user_handler := self.fm.features.get(lsp.TEXT_DOCUMENT_DID_CHANGE)) is not None:
             yield user_handler, (params,), None
+        text = self._server.texts.get(params.text_document.uri)
+        if text is not None:
+            try:
+                self.workspace.update_text_document(
+                    params.text_document, lsp.TextDocumentContentChangeWholeDocument(text=text))
+            except Exception as err:
+                log.warning("cannot update pygls's copy of %s: %s", params.text_document.uri, err)
 
     # -- lifecycle -----------------------------------------------------------------------
     @lsp_method(lsp.SHUTDOWN)

@@ -8,6 +8,7 @@ address that cannot be served.
 from __future__ import annotations
 
 import asyncio
+import gc
 import logging
 import os
 import sys
@@ -20,6 +21,8 @@ log = logging.getLogger("gddl-lsp")
 
 CHUNK = 64 * 2**10          # bytes per read
 STALL_SECONDS = 0.5         # an incomplete message waits this long for more bytes
+SWITCH_INTERVAL = 0.001     # seconds (see _responsive)
+GC_THRESHOLDS = (50_000, 20, 20)
 
 
 class StreamWriter:
@@ -85,8 +88,19 @@ def _dispatch(protocol, event) -> None:
             protocol.fault(msg_id, -32603, f"internal error: {type(err).__name__}")
 
 
+def _responsive() -> None:
+    """Keep answers quick while a large file is parsed in the worker thread: it holds the
+    GIL for up to the switch interval (5 ms by default) each time the loop needs it, and
+    the default collector thresholds make a 1 MB parse run hundreds of full collections
+    (pauses of up to a second, for every thread). Young objects are still collected;
+    the old generation is collected when the server is idle (`GddlServer.idle_gc`)."""
+    sys.setswitchinterval(SWITCH_INTERVAL)
+    gc.set_threshold(*GC_THRESHOLDS)
+
+
 def serve_stdio(server) -> int:
     """Serve one client on stdin/stdout."""
+    _responsive()
     out = sys.stdout.buffer
     server.protocol.set_writer(StreamWriter(out.write, out.flush))
     stdin = sys.stdin.buffer.fileno()
@@ -115,6 +129,7 @@ def serve_stdio(server) -> int:
 def serve_tcp(server, host: str, port: int) -> int:
     """Serve the first client that connects to host:port (one session per process);
     further connections while it is connected are refused with an error message."""
+    _responsive()
     async def main() -> int:
         done: asyncio.Future[int] = asyncio.get_running_loop().create_future()
         busy = False
