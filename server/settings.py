@@ -22,6 +22,7 @@ class Settings:
     seed: int = 0
     exclude: tuple[str, ...] = DEFAULT_EXCLUDE
     show_report: bool = True      # open the Markdown report of a plan (window/showDocument)
+    planner: tuple[tuple[str, object], ...] = ()   # planner settings (planner.settings names), validated by the job
 
 
 DEFAULTS = Settings()
@@ -89,7 +90,22 @@ def parse_options(options: Any, base: Settings = DEFAULTS) -> tuple[Settings, li
         else:
             warnings.append("gddl.exclude must be a list of glob strings; using the default")
             changes["exclude"] = DEFAULTS.exclude
+    changes["planner"] = _planner(plan, base.planner)
     return replace(base, **changes), warnings
+
+
+# editor setting (gddl.plan.*) -> planner setting; lengths are GDDL quantities ("0.2mm")
+_PLANNER_KEYS = {"contactThreshold": "contact_threshold", "closingTolerance": "tolerance",
+                 "sweepStep": "sweep_step", "coneEdges": "cone_edges", "contactModel": "contact_model"}
+
+
+def _planner(plan: dict, base: tuple) -> tuple[tuple[str, object], ...]:
+    out = dict(base)
+    for key, name in _PLANNER_KEYS.items():
+        value = plan.get(key)
+        if isinstance(value, (str, int)) and not isinstance(value, bool) and str(value).strip():
+            out[name] = value
+    return tuple(sorted(out.items()))
 
 
 def from_options(options: Any, base: Settings = DEFAULTS) -> Settings:
