@@ -67,3 +67,27 @@ def test_deeply_nested_document_symbols_are_answered(hostile):
         return sum(1 + count(s.get("children") or []) for s in symbols)
     assert count(reply["result"]) == depth + 1          # ... but nothing left out
     assert "p119" in json.dumps(reply["result"])
+
+
+def test_a_deleted_workspace_folder_costs_nothing(tmp_path):
+    import shutil
+    import time
+    root = copy_examples(tmp_path).resolve()
+    client = RawClient()
+    try:
+        client.initialize(root)
+        client.call("workspace/symbol", {"query": "x"})
+        files = sorted(root.rglob("*.gddl")) + sorted(root.rglob("*.urdf"))
+        doc = root / "spray_bottle" / "object.gddl"
+        client.notify("textDocument/didOpen", {"textDocument": {"uri": doc.as_uri(), "languageId": "gddl",
+                                                                "version": 1, "text": doc.read_text()}})
+        shutil.rmtree(root)
+        client.notify("workspace/didChangeWatchedFiles",
+                      {"changes": [{"uri": p.as_uri(), "type": 3} for p in files]})
+        for method in ("textDocument/hover", "textDocument/completion", "textDocument/definition"):
+            started = time.monotonic()
+            reply = client.call(method, {"textDocument": {"uri": doc.as_uri()}, "position": {"line": 3, "character": 3}})
+            assert "result" in reply and time.monotonic() - started < 5, (method, reply)
+    finally:
+        client.close()
+    assert b"Traceback" not in client.stderr
