@@ -1,9 +1,10 @@
 """The language server: documents, the workspace analysis kept current, diagnostics.
 
 State lives here; each LSP feature is a module under `server/features/` that registers
-its handlers through `GddlServer.request`, which waits for the first analysis, brings
-the analysis up to date with the text the client sees, and turns any exception into a
-logged message and an empty answer (the server never goes down).
+its handlers through `GddlServer.request`, which waits for the first analysis, waits
+(bounded, see `settle`) for the analysis of the client's latest text, and turns any
+exception into a logged message and an empty answer (the server never goes down).
+Parsing runs in a worker thread (`flush`); the workspace is updated on the loop only.
 """
 from __future__ import annotations
 
@@ -137,8 +138,9 @@ class GddlServer(LanguageServer):
 
     # -- requests --------------------------------------------------------------------------
     def request(self, method: str, options: Any = None, default: Any = None, fresh: bool = True):
-        """Register `fn(params)` for `method`: waits for the workspace, flushes pending
-        edits first when `fresh` (answers must match the client's text), logs failures."""
+        """Register `fn(params)` for `method`: waits for the workspace and, when `fresh`,
+        for the analysis of pending edits (`settle`: answers should match the client's
+        text), logs failures."""
         def register(fn: Callable):
             @self.feature(method, options)
             @functools.wraps(fn)

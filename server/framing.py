@@ -11,7 +11,8 @@ Recovery rules (a well-formed stream never reaches them):
   JSON object they are taken as a message (its sender got the length wrong);
 - header names are case-insensitive and lines may end in `\\n` alone;
 - a body of the declared length that is not JSON is re-read up to the next header (the
-  length was off); when no next header comes (`stalled`), from what was received;
+  length was off); when no next header comes (`stalled`), from what was received; a
+  body shorter than declared is waited for unless what came is already one JSON object;
 - a message larger than `max_message` bytes is skipped with an error, never buffered whole.
 """
 from __future__ import annotations
@@ -61,7 +62,7 @@ class Framer:
 
     def pending(self) -> bool:
         """Whether bytes are waiting for more (the transport then reads with a timeout)."""
-        return bool(self.buf.strip())
+        return bool(self.buf)
 
     def events(self, stalled: bool = False) -> list[Event]:
         """Every message complete in the buffer. `stalled`: no more bytes came for a
@@ -94,9 +95,11 @@ class Framer:
             del self.buf[:start]
             return None, True
         if len(self.buf) - start < length:
-            if not stalled:
-                return None, False
-            return self._salvage_to_next(start, stalled=True)
+            # Stalled short of the declared length: if what came is a whole JSON object,
+            # the length was too large; if not, it is a slow message, still waited for.
+            if stalled and _is_object(bytes(self.buf[start:])):
+                return self._salvage_to_next(start, stalled=True)
+            return None, False
         event = _decode(bytes(self.buf[start:start + length]))
         if not (isinstance(event, Fault) and event.code == PARSE_ERROR):
             del self.buf[:start + length]
@@ -174,6 +177,13 @@ def _decode(body: bytes) -> Event:
     if not isinstance(data, dict):
         return Fault(INVALID_REQUEST, "a message must be a JSON object (LSP has no batches)")
     return Message(data)
+
+
+def _is_object(body: bytes) -> bool:
+    try:
+        return isinstance(json.loads(body.decode("utf-8")), dict)
+    except (ValueError, RecursionError):     # (UnicodeDecodeError is a ValueError)
+        return False
 
 
 def _guess_id(body: bytes) -> Any:

@@ -63,3 +63,12 @@ def test_garbage_alone_is_skipped_silently():
     framer = Framer()
     framer.feed(b"\x00\x01 random \r\n\r\n noise")
     assert framer.events(stalled=True) == [] and not framer.buf
+
+
+def test_a_slow_message_is_waited_for_across_stalls():
+    framer = Framer()
+    whole = framed(6)
+    framer.feed(whole[:40])
+    assert framer.events(stalled=True) == [] and framer.pending()
+    framer.feed(whole[40:])
+    assert ids(framer.events()) == [6]
