@@ -285,7 +285,9 @@ class GddlServer(LanguageServer):
                 fs = analysis.files.get(path)
                 if fs is not None and not any(d.code == "syntax-error" for d in fs.diagnostics):
                     self.last_good[path] = analysis
-            self.publish(set(update.changed) | set(changes))
+            # A file with a newer text waiting is published by that text's analysis (this
+            # one's diagnostics would carry the newer version number).
+            self.publish((set(update.changed) | set(changes)) - set(self.pending))
         except Exception as err:
             self.log_error(f"analysis failed: {err}")
         finally:
