@@ -343,7 +343,8 @@ class GddlServer(LanguageServer):
                 fs = self.analysis.files[path]
                 if not any(d.code == "syntax-error" for d in fs.diagnostics):
                     self.last_good[path] = self.analysis
-            self.publish(set(self.project.paths()) | set(self.analysis.by_path))
+            waiting = set(self.pending) | self._in_flight      # (their analysis publishes them)
+            self.publish((set(self.project.paths()) | set(self.analysis.by_path)) - waiting)
 
     def publish(self, paths) -> None:
         analysis = self.analysis
