@@ -1,6 +1,8 @@
-"""Writing files so that nothing is lost: a crash never leaves a half-written file."""
+"""Reading and writing files safely: reads are bounded (regular files only, a size cap:
+a FIFO or a device never blocks the reader); a crash never leaves a half-written file."""
 from __future__ import annotations
 
+import errno
 import os
 import stat
 import tempfile

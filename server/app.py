@@ -1,14 +1,16 @@
 """The language server: documents, the workspace analysis kept current, diagnostics.
 
 State lives here; each LSP feature is a module under `server/features/` that registers
-its handlers through `GddlServer.request`, which waits for the first analysis, brings
-the analysis up to date with the text the client sees, and turns any exception into a
-logged message and an empty answer (the server never goes down).
+its handlers through `GddlServer.request`, which waits for the first analysis, waits
+(bounded, see `settle`) for the analysis of the client's latest text, and turns any
+exception into a logged message and an empty answer (the server never goes down).
+Parsing runs in a worker thread (`flush`); the workspace is updated on the loop only.
 """
 from __future__ import annotations
 
 import asyncio
 import functools
+import gc
 import logging
 import time
 import traceback
@@ -22,20 +24,28 @@ from pygls.lsp.server import LanguageServer
 from gddl_lang import workspace_files
 from gddl_lang.analysis import STDLIB_PATH, Analysis, read_source
 from gddl_lang.paths import PathPolicy, Refused
-from gddl_lang.source import FileSyntax
+from gddl_lang.source import FileSyntax, parse_file
 from gddl_lang.workspace import Workspace
 
 from .convert import diagnostic, path_to_uri, uri_to_path
+from .protocol import GddlProtocol
+from .text import analysed_text
 from .positions import UTF16, Positions, span_range
-from .settings import Settings, from_options
+from .settings import Settings, parse_options
 
 log = logging.getLogger("gddl-lsp")
 VERSION = "0.1.0"
+FRESH_WAIT = 5.0      # seconds a query waits for the analysis of its own document's edits
+OTHER_WAIT = 0.02     # ... and of edits in other files (then: the last analysis)
+IDLE_GC = 5.0         # seconds without analysis before a full garbage collection
+FULL_GC_PERIOD = 10.0  # seconds between full collections while analyses follow each other
+MAX_SOURCE_BYTES = 16 * 2**20     # a .gddl file read from disk (open documents: the message cap)
 
 
 class GddlServer(LanguageServer):
     def __init__(self) -> None:
-        super().__init__("gddl-lsp", VERSION, text_document_sync_kind=lsp.TextDocumentSyncKind.Incremental)
+        super().__init__("gddl-lsp", VERSION, text_document_sync_kind=lsp.TextDocumentSyncKind.Incremental,
+                         protocol_cls=GddlProtocol)
         self.settings = Settings()
         self.roots: list[str] = []
         self.project: Workspace | None = None
@@ -44,15 +54,29 @@ class GddlServer(LanguageServer):
         self.pending_urdf: set[str] = set()
         self.versions: dict[str, int | None] = {}      # open documents: path -> version analysed
         self.open_uris: dict[str, str] = {}            # path -> the client's URI
+        self.texts: dict[str, str] = {}                # URI -> open document's text, as the client has it
         self.last_good: dict[str, Analysis] = {}       # path -> last analysis without syntax errors there
         self.published: dict[str, tuple] = {}
         self._timer: asyncio.TimerHandle | None = None
-        self._positions: dict[int, tuple[FileSyntax, Positions]] = {}
+        self._positions: dict[str, tuple[FileSyntax, Positions]] = {}
         self.executor = ThreadPoolExecutor(max_workers=1, thread_name_prefix="gddl-load")
+        self._parsing: asyncio.Future | None = None    # the parse of the edits being analysed
+        self._in_flight: set[str] = set()              # their paths
+        self._settled = asyncio.Event()                # set (and replaced) after each analysis
+        self._gc_timer: asyncio.TimerHandle | None = None
+        self._last_gc = time.monotonic()
         self.last_update_seconds = 0.0
         self.watch_dynamic = False
         self.action_providers: list = []
         self.result_providers: list = []     # path -> extra lsp.Diagnostics (plan results)
+
+    def report_server_error(self, error: Exception, source) -> None:
+        """pygls would pop up "Error in server: ..." for the user: a log line instead."""
+        log.error("%s: %s", getattr(source, "__name__", source), error)
+
+    def stop(self) -> None:
+        """Release the worker threads when the session ends (a running analysis is dropped)."""
+        self.executor.shutdown(wait=False, cancel_futures=True)
 
     # -- encoding and positions ----------------------------------------------------------
     @property
@@ -67,12 +91,12 @@ class GddlServer(LanguageServer):
         fs = analysis.files.get(path) if analysis is not None else None
         if fs is None:
             return None
-        cached = self._positions.get(id(fs))
+        cached = self._positions.get(path)
         if cached is None or cached[0] is not fs:
-            if len(self._positions) > 512:
-                self._positions.clear()
+            # one entry per file, for its current text: keyed by text version, the cache
+            # kept up to 512 old texts (and their syntax trees) alive, 1.5 MB per edit of a 28 KB file
             cached = (fs, Positions(fs.text, self.encoding, fs.index))
-            self._positions[id(fs)] = cached
+            self._positions[path] = cached
         return cached[1]
 
     def range(self, span) -> lsp.Range:
@@ -114,8 +138,9 @@ class GddlServer(LanguageServer):
 
     # -- requests --------------------------------------------------------------------------
     def request(self, method: str, options: Any = None, default: Any = None, fresh: bool = True):
-        """Register `fn(params)` for `method`: waits for the workspace, flushes pending
-        edits first when `fresh` (answers must match the client's text), logs failures."""
+        """Register `fn(params)` for `method`: waits for the workspace and, when `fresh`,
+        for the analysis of pending edits (`settle`: answers should match the client's
+        text), logs failures."""
         def register(fn: Callable):
             @self.feature(method, options)
             @functools.wraps(fn)
@@ -126,9 +151,9 @@ class GddlServer(LanguageServer):
                     yield self._wait_ready, (), None
                 if not self.ready.is_set():
                     return default
+                if fresh and self.unsettled():
+                    yield self.settle, (_document_path(params),), None
                 try:
-                    if fresh and (self.pending or self.pending_urdf):
-                        self.flush()
                     return fn(params)
                 except Exception as err:   # never let one request take the server down
                     self.log_error(f"{method} failed: {type(err).__name__}: {err}")
@@ -179,9 +204,13 @@ class GddlServer(LanguageServer):
             self.log_error(f"loading the workspace failed: {err}")
             project = Workspace(policy=self.path_policy(), package_path=self.package_path())
         self.project = project
+        gc.freeze()     # the workspace as loaded: never scanned by the collector again
         self.ready.set()
-        self.flush()
-        self.publish_all()
+        try:
+            self.flush()
+            self.publish_all()
+        except Exception as err:
+            self.log_error(f"publishing the first analysis failed: {err}")
         log.info("workspace of %d files analysed in %.2f s", len(project.paths()), time.perf_counter() - started)
 
     def path_policy(self) -> PathPolicy | None:
@@ -217,24 +246,89 @@ class GddlServer(LanguageServer):
             self.log_error(f"analysis failed: {err}")
 
     def flush(self) -> None:
-        """Apply pending edits to the workspace and publish what changed."""
-        if self.project is None or not (self.pending or self.pending_urdf):
+        """Start analysing the pending edits: parsing (the slow part: seconds for a 1 MB
+        file) runs in the worker thread, the incremental update and publishing on the
+        loop when it is done. While one analysis runs, edits wait for the next."""
+        if self.project is None or self._parsing is not None or not (self.pending or self.pending_urdf):
             return
         if self._timer is not None:
             self._timer.cancel()
             self._timer = None
-        log.debug("flushing %d changes", len(self.pending))
+        log.debug("analysing %d changes", len(self.pending))
         changes, self.pending = self.pending, {}
         urdf, self.pending_urdf = self.pending_urdf, set()
+        self._in_flight = set(changes) | urdf
         started = time.perf_counter()
-        update = self.project.update(changes, urdf_changed=urdf)
-        self.last_update_seconds = time.perf_counter() - started
-        analysis = update.analysis
-        for path in changes:
-            fs = analysis.files.get(path)
-            if fs is not None and not any(d.code == "syntax-error" for d in fs.diagnostics):
-                self.last_good[path] = analysis
-        self.publish(set(update.changed) | set(changes))
+        self._parsing = asyncio.get_running_loop().run_in_executor(self.executor, _parse_all, changes)
+        self._parsing.add_done_callback(lambda future: self._analysed(changes, urdf, future, started))
+
+    def _analysed(self, changes: dict, urdf: set, future, started: float) -> None:
+        """The parse is done: update the workspace (on the loop) and publish."""
+        self._parsing = None
+        try:
+            try:
+                parsed = future.result()
+            except BaseException as err:     # (the executor shut down with the session)
+                log.warning("parsing was interrupted: %s", type(err).__name__)
+                parsed = changes
+            update = self.project.update(parsed, urdf_changed=urdf)
+            self.last_update_seconds = time.perf_counter() - started
+            analysis = update.analysis
+            for path in changes:
+                fs = analysis.files.get(path)
+                if fs is not None and not any(d.code == "syntax-error" for d in fs.diagnostics):
+                    self.last_good[path] = analysis
+            # A file with a newer text waiting is published by that text's analysis (this
+            # one's diagnostics would carry the newer version number).
+            self.publish((set(update.changed) | set(changes)) - set(self.pending))
+        except Exception as err:
+            self.log_error(f"analysis failed: {err}")
+        finally:
+            self._in_flight = set()
+            self._idle_gc()
+            self._settled.set()
+            self._settled = asyncio.Event()
+            if self.pending or self.pending_urdf:
+                self.flush()
+
+    def _idle_gc(self) -> None:
+        """Full collections (the thresholds set in `server/transport.py` make them rare):
+        IDLE_GC seconds after the last analysis, and after an analysis when the last one
+        is FULL_GC_PERIOD old (so cyclic garbage cannot pile up while the user types)."""
+        if self._gc_timer is not None:
+            self._gc_timer.cancel()
+        if time.monotonic() - self._last_gc > FULL_GC_PERIOD:
+            self._collect()
+        self._gc_timer = asyncio.get_running_loop().call_later(IDLE_GC, self._collect)
+
+    def _collect(self) -> None:
+        self._last_gc = time.monotonic()
+        gc.collect()
+
+    def unsettled(self) -> bool:
+        """Whether edits are waiting for analysis or being analysed."""
+        return bool(self.pending or self.pending_urdf or self._parsing is not None)
+
+    async def settle(self, path: str | None = None, limit: float | None = None) -> None:
+        """Wait until the analysis has the client's text: up to `limit` seconds (default:
+        FRESH_WAIT when `path` itself was edited, OTHER_WAIT when only other files were,
+        so a query in one file never waits long for a large edit elsewhere); after that
+        the answer comes from the last analysis."""
+        deadline = time.monotonic()
+        while self.unsettled():
+            if limit is None:
+                mine = path is None or path in self.pending or path in self._in_flight
+                wait = FRESH_WAIT if mine else OTHER_WAIT
+            else:
+                wait = limit
+            left = deadline + wait - time.monotonic()
+            if left <= 0:
+                return
+            self.flush()
+            try:
+                await asyncio.wait_for(asyncio.shield(self._settled.wait()), left)
+            except asyncio.TimeoutError:
+                return
 
     def publish_all(self) -> None:
         if self.analysis is not None:
@@ -242,7 +336,8 @@ class GddlServer(LanguageServer):
                 fs = self.analysis.files[path]
                 if not any(d.code == "syntax-error" for d in fs.diagnostics):
                     self.last_good[path] = self.analysis
-            self.publish(set(self.project.paths()) | set(self.analysis.by_path))
+            waiting = set(self.pending) | self._in_flight      # (their analysis publishes them)
+            self.publish((set(self.project.paths()) | set(self.analysis.by_path)) - waiting)
 
     def publish(self, paths) -> None:
         analysis = self.analysis
@@ -251,7 +346,7 @@ class GddlServer(LanguageServer):
                 continue
             diags = analysis.by_path.get(path, ()) if path in analysis.files else ()
             version = self.versions.get(path)
-            extra = [d for provider in self.result_providers for d in provider(path)]
+            extra = self._extra_diagnostics(path)
             key = (diags, version, tuple((d.message, d.range.start.line) for d in extra))
             if self.published.get(path) == key:
                 continue
@@ -259,6 +354,16 @@ class GddlServer(LanguageServer):
             items = [diagnostic(d, self.range) for d in diags] + extra
             self.text_document_publish_diagnostics(lsp.PublishDiagnosticsParams(
                 uri=self.uri(path), diagnostics=items, version=version))
+
+    def _extra_diagnostics(self, path: str) -> list:
+        """The providers' diagnostics of `path`; a failing provider costs only its own."""
+        out = []
+        for provider in self.result_providers:
+            try:
+                out += provider(path)
+            except Exception as err:
+                log.warning("no plan diagnostics for %s: %s: %s", path, type(err).__name__, err)
+        return out
 
     def republish(self, path: str) -> None:
         self.published.pop(path, None)
@@ -284,6 +389,14 @@ class GddlServer(LanguageServer):
         self.pending[path] = text
         return path
 
+    def document_text(self, uri: str) -> str | None:
+        """An open document's text as the analysis reads it (`server/text.py`)."""
+        text = self.texts.get(uri)
+        if text is None:
+            doc = self.workspace_document(uri)
+            text = doc.source if doc is not None else None
+        return analysed_text(text) if text is not None else None
+
     def workspace_document(self, uri: str):
         """pygls's document (it applies incremental changes in the negotiated encoding)."""
         try:
@@ -293,7 +406,13 @@ class GddlServer(LanguageServer):
             return None
 
     def apply_settings(self, options: Any) -> None:
-        self.settings = from_options(options, self.settings)
+        self.settings, warnings = parse_options(options, self.settings)
+        if warnings:
+            log.warning("settings: %s", "; ".join(warnings))
+            try:
+                self.show_warning("GDDL settings: " + "; ".join(warnings))
+            except Exception:   # during initialize there may be no channel yet
+                pass
         if self.project is not None and self.project.package_path != self.package_path():
             self.project.package_path = self.package_path()      # every robot is reloaded
             self.pending_urdf |= set(self.project.importers)
@@ -303,6 +422,17 @@ class GddlServer(LanguageServer):
         """The `gddl.packagePath` folders, relative ones taken from the first workspace root."""
         base = Path(self.roots[0]) if self.roots else Path.cwd()
         return tuple(str((base / p).expanduser().resolve()) for p in self.settings.package_path)
+
+
+def _parse_all(changes: dict) -> dict:
+    """Parse each new text (in the worker thread: parsing is pure)."""
+    return {path: parse_file(text, path) if isinstance(text, str) else text for path, text in changes.items()}
+
+
+def _document_path(params) -> str | None:
+    """The path of the document a request is about (None: none or not a file)."""
+    doc = getattr(params, "text_document", None)
+    return uri_to_path(doc.uri) if doc is not None and isinstance(getattr(doc, "uri", None), str) else None
 
 
 def _inside(path: str, root: str) -> bool:

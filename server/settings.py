@@ -1,12 +1,19 @@
 """Settings the client passes (`initializationOptions`, `workspace/configuration` section
-`gddl`): the same shape as the VS Code extension's `gddl.*` settings."""
+`gddl`): the same shape as the VS Code extension's `gddl.*` settings. Every value is
+validated: a malformed one falls back to the default, one out of range to the nearest
+bound, each with a warning for the user."""
 from __future__ import annotations
 
+import math
 import os
 from dataclasses import dataclass, replace
 from typing import Any
 
 DEFAULT_EXCLUDE = ("**/node_modules/**", "**/.*/**")
+MAX_SAMPLES = 100_000          # plan samples (settings and command arguments)
+MAX_SEED = 2**31 - 1
+MAX_DEBOUNCE_MS = 10_000
+MAX_EXCLUDE = 1_000            # globs, each at most 1,000 characters
 
 
 @dataclass(frozen=True)
@@ -21,34 +28,88 @@ class Settings:
     package_path: tuple[str, ...] = ()   # folders searched first for package:// packages
 
 
-def _int(value: Any, default: int, low: int, high: int) -> int:
-    try:
-        v = int(value)
-    except (TypeError, ValueError):
-        return default
-    return min(max(v, low), high)
+DEFAULTS = Settings()
 
 
-def from_options(options: Any, base: Settings = Settings()) -> Settings:
-    """Settings from a client's JSON object; unknown or malformed values keep `base`."""
+def _int(value: Any) -> int | None:
+    """An integer: a JSON number with an integral value or a string of digits, else None."""
+    if isinstance(value, str) and value.strip().lstrip("-").isdigit() and len(value) < 20:
+        return int(value)
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return None
+    if isinstance(value, float) and not (math.isfinite(value) and value.is_integer()):
+        return None
+    return int(value)
+
+
+def parse_options(options: Any, base: Settings = DEFAULTS) -> tuple[Settings, list[str]]:
+    """Settings from a client's JSON object and what was wrong in it. Absent values keep
+    `base`; malformed ones take the default, out-of-range ones the nearest bound (one
+    warning each)."""
+    if options is None:
+        return base, []
     if not isinstance(options, dict):
-        return base
-    diagnostics = options.get("diagnostics") if isinstance(options.get("diagnostics"), dict) else {}
-    plan = options.get("plan") if isinstance(options.get("plan"), dict) else {}
-    exclude = options.get("exclude")
-    packages = options.get("packagePath")
-    if isinstance(packages, str):
-        packages = packages.split(os.pathsep)
-    return replace(
-        base,
-        debounce_ms=_int(diagnostics.get("debounceMs", base.debounce_ms), base.debounce_ms, 0, 10_000),
-        samples=_int(plan.get("samples", base.samples), base.samples, 1, 100_000),
-        seed=_int(plan.get("seed", base.seed), base.seed, 0, 2**31 - 1),
-        exclude=tuple(str(x) for x in exclude) if isinstance(exclude, list) else base.exclude,
-        show_report=plan["showReport"] if isinstance(plan.get("showReport"), bool) else base.show_report,
-        show_messages=plan["showMessages"] if isinstance(plan.get("showMessages"), bool) else base.show_messages,
-        package_path=tuple(str(x) for x in packages if x) if isinstance(packages, list) else base.package_path,
-        planner=_planner(plan, base.planner))
+        return base, [f"the gddl settings must be an object, not {type(options).__name__}"]
+    warnings: list[str] = []
+
+    def section(name: str) -> dict:
+        value = options.get(name, {})
+        if isinstance(value, dict):
+            return value
+        warnings.append(f"gddl.{name} must be an object")
+        return {}
+
+    def number(where: dict, key: str, name: str, low: int, high: int, current: int, default: int) -> int:
+        if key not in where:
+            return current
+        value = _int(where[key])
+        if value is None:
+            warnings.append(f"gddl.{name}: {_show(where[key])} is not an integer; using {default}")
+            return default
+        if not low <= value <= high:
+            clamped = min(max(value, low), high)
+            warnings.append(f"gddl.{name}: {_show(where[key])} is outside {low}..{high}; using {clamped}")
+            return clamped
+        return value
+
+    diagnostics, plan = section("diagnostics"), section("plan")
+    changes: dict[str, Any] = {
+        "debounce_ms": number(diagnostics, "debounceMs", "diagnostics.debounceMs", 0, MAX_DEBOUNCE_MS,
+                              base.debounce_ms, DEFAULTS.debounce_ms),
+        "samples": number(plan, "samples", "plan.samples", 1, MAX_SAMPLES, base.samples, DEFAULTS.samples),
+        "seed": number(plan, "seed", "plan.seed", 0, MAX_SEED, base.seed, DEFAULTS.seed),
+    }
+    if "showReport" in plan:
+        if isinstance(plan["showReport"], bool):
+            changes["show_report"] = plan["showReport"]
+        else:
+            warnings.append(f"gddl.plan.showReport: {_show(plan['showReport'])} is not true or false; using true")
+            changes["show_report"] = DEFAULTS.show_report
+    if "showMessages" in plan:
+        if isinstance(plan["showMessages"], bool):
+            changes["show_messages"] = plan["showMessages"]
+        else:
+            warnings.append(f"gddl.plan.showMessages: {_show(plan['showMessages'])} is not true or false; using true")
+            changes["show_messages"] = DEFAULTS.show_messages
+    if "packagePath" in options:
+        packages = options["packagePath"]
+        if isinstance(packages, str):
+            packages = packages.split(os.pathsep)
+        if isinstance(packages, list) and all(isinstance(p, str) and "\0" not in p for p in packages):
+            changes["package_path"] = tuple(p for p in packages if p)
+        else:
+            warnings.append("gddl.packagePath must be a list of folders; using none")
+            changes["package_path"] = DEFAULTS.package_path
+    if "exclude" in options:
+        exclude = options["exclude"]
+        if isinstance(exclude, list) and len(exclude) <= MAX_EXCLUDE and \
+                all(isinstance(g, str) and 0 < len(g) <= 1000 and "\0" not in g for g in exclude):
+            changes["exclude"] = tuple(exclude)
+        else:
+            warnings.append("gddl.exclude must be a list of glob strings; using the default")
+            changes["exclude"] = DEFAULTS.exclude
+    changes["planner"] = _planner(plan, base.planner)
+    return replace(base, **changes), warnings
 
 
 # editor setting (gddl.plan.*) -> planner setting; lengths are GDDL quantities ("0.2mm")
@@ -63,3 +124,13 @@ def _planner(plan: dict, base: tuple) -> tuple[tuple[str, object], ...]:
         if isinstance(value, (str, int)) and not isinstance(value, bool) and str(value).strip():
             out[name] = value
     return tuple(sorted(out.items()))
+
+
+def from_options(options: Any, base: Settings = DEFAULTS) -> Settings:
+    """`parse_options` without the warnings."""
+    return parse_options(options, base)[0]
+
+
+def _show(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 40 else text[:37] + "..."

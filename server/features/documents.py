@@ -2,10 +2,14 @@
 from __future__ import annotations
 
 import asyncio
+import logging
 
 from lsprotocol import types as lsp
 
 from ..convert import uri_to_path
+from ..text import analysed_text, apply_changes
+
+log = logging.getLogger("gddl-lsp")
 
 WATCH = ("**/*.gddl", "**/*.urdf", "**/*.xacro")
 
@@ -47,7 +51,8 @@ def register(server) -> None:
     @server.feature(lsp.TEXT_DOCUMENT_DID_OPEN)
     def did_open(params: lsp.DidOpenTextDocumentParams) -> None:
         doc = params.text_document
-        path = server.set_text(doc.uri, doc.text, doc.version)
+        server.texts[doc.uri] = doc.text
+        path = server.set_text(doc.uri, analysed_text(doc.text), doc.version)
         if path is None:
             return
         # A client drops a closed document's diagnostics (Neovim's `:e!` is didClose +
@@ -58,12 +63,17 @@ def register(server) -> None:
 
     @server.feature(lsp.TEXT_DOCUMENT_DID_CHANGE)
     def did_change(params: lsp.DidChangeTextDocumentParams) -> None:
-        doc = server.workspace_document(params.text_document.uri)
-        if doc is not None and server.set_text(doc.uri, doc.source, params.text_document.version) is not None:
+        uri = params.text_document.uri
+        text = server.texts.get(uri)
+        if text is None:
+            return log.warning("didChange of %s, which is not open", uri)
+        server.texts[uri] = text = apply_changes(text, params.content_changes, server.encoding)
+        if server.set_text(uri, analysed_text(text), params.text_document.version) is not None:
             server.schedule()
 
     @server.feature(lsp.TEXT_DOCUMENT_DID_CLOSE)
     def did_close(params: lsp.DidCloseTextDocumentParams) -> None:
+        server.texts.pop(params.text_document.uri, None)
         if server.set_text(params.text_document.uri, None, None) is not None:
             server.schedule()
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import asyncio
 import json
+import logging
 import os
 import signal
 import sys
@@ -20,10 +21,13 @@ from gddl_lang import model as m
 from gddl_lang.diagnostics import ERROR
 
 from ..convert import path_to_uri, uri_to_path
+from ..settings import MAX_SAMPLES, MAX_SEED
 
 COMMAND = "gddl.planGrasp"
 CANCEL = "gddl.cancelPlan"
 KILL_GRACE = 0.3      # seconds between SIGTERM and SIGKILL of a cancelled plan
+MAX_RESULT_BYTES = 64 * 2**20     # a saved .gddl/results/<spec>.json
+log = logging.getLogger("gddl-lsp")
 
 
 @dataclass
@@ -33,6 +37,7 @@ class Run:
     cancelled: bool = False
     events: list = field(default_factory=list)
     stop: asyncio.Future = field(default_factory=asyncio.Future)   # set by gddl.cancelPlan
+    ended: asyncio.Event = field(default_factory=asyncio.Event)   # its processes are gone
 
 
 def register(server) -> None:
@@ -118,7 +123,7 @@ async def run_plan(server, arg) -> dict:
         return outcome(server, "refused", f"{COMMAND} needs {{uri, name}}", level=lsp.MessageType.Error,
                        reason="invalid")
     await server._wait_ready()
-    server.flush()
+    await server.settle(limit=60)       # the analysis has every edit before planning
     analysis = server.analysis
     path = uri_to_path(arg["uri"]) if isinstance(arg.get("uri"), str) else None
     spec = _find(analysis, arg["name"], path)
@@ -132,11 +137,18 @@ async def run_plan(server, arg) -> dict:
         where = f"{Path(first.span.path).name}:{first.span.line + 1}"
         return outcome(server, "refused", f"'{spec.name}' has {len(errors)} error(s) to fix before planning; "
                        f"first: {where}: {first.message}", level=lsp.MessageType.Warning, reason="errors")
+    running = server.plans.get(spec.qname)
+    if running is not None and running.cancelled:   # cancelled, still stopping its processes
+        try:
+            await asyncio.wait_for(running.ended.wait(), 2 * KILL_GRACE + 1)
+        except asyncio.TimeoutError:
+            pass
     if spec.qname in server.plans:
         return outcome(server, "refused", f"a plan of '{spec.name}' is already running",
                        level=lsp.MessageType.Warning, reason="running")
-    samples = max(1, _int(arg.get("samples"), server.settings.samples))
-    seed = max(0, _int(arg.get("seed"), server.settings.seed))
+    # capped like the settings (10**12 samples would be a MemoryError in the planner)
+    samples = min(max(1, _int(arg.get("samples"), server.settings.samples)), MAX_SAMPLES)
+    seed = min(max(0, _int(arg.get("seed"), server.settings.seed)), MAX_SEED)
     folder = results_folder(server, path)
     out, report = folder / f"{_file_name(spec.qname)}.json", folder / f"{_file_name(spec.qname)}.md"
     run = Run(spec.qname)
@@ -156,6 +168,7 @@ async def run_plan(server, arg) -> dict:
             "settings": dict(server.settings.planner), "package_path": list(server.package_path())})
     finally:
         server.plans.pop(spec.qname, None)
+        run.ended.set()
         _refresh_lenses(server)
     return _finish(server, spec, run, done, token if progress else None)
 
@@ -199,6 +212,8 @@ async def _execute(server, run: Run, token, request: dict) -> dict | None:
         run.cancelled = True
         if run.process is not None:
             await _kill(run.process)
+        if token:
+            server.work_done_progress.end(token, lsp.WorkDoneProgressEnd(message="cancelled"))
         raise
     finally:
         os.unlink(request_path)
@@ -273,12 +288,16 @@ def _saved_result(server, spec: m.SpecificationDecl) -> dict | None:
     from gddl_lang.paths import PathPolicy, Refused, read_text
     from planner.result import from_json
     path = results_folder(server, spec.span.path) / f"{_file_name(spec.qname)}.json"
-    policy = PathPolicy.for_workspace(server.roots or [Path(spec.span.path).parent], cwd=False)
-    try:     # a regular file inside the workspace only: `.gddl/results` may be a cloned symlink
-        plan = from_json(json.loads(read_text(path, what="plan result", policy=policy)))
-    except (Refused, OSError, ValueError, KeyError, TypeError):
+    if not path.exists():
         return None
-    done = {"event": "done", "result": str(path), "summary": summary(plan)}
+    policy = PathPolicy.for_workspace(server.roots or [Path(spec.span.path).parent], cwd=False)
+    try:     # a regular file inside the workspace only (`.gddl/results` may be a cloned symlink),
+        # bounded (a FIFO or a huge file does not block); malformed or too deep: skipped
+        plan = from_json(json.loads(read_text(path, MAX_RESULT_BYTES, what="plan result", policy=policy)))
+        done = {"event": "done", "result": str(path), "summary": summary(plan)}
+    except Exception as err:   # (Refused and RecursionError included)
+        log.warning("ignoring the saved plan result %s: %s", path, str(err)[:200] or type(err).__name__)
+        return None
     server.plan_results[spec.qname] = done
     return done
 
@@ -341,7 +360,7 @@ def _show_document_supported(server) -> bool:
 def _int(value, default: int) -> int:
     try:
         return int(value) if value is not None else default
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):     # (1e999 is infinite)
         return default
 
 
