@@ -2,7 +2,6 @@
 a FIFO or a device never blocks the reader); a crash never leaves a half-written file."""
 from __future__ import annotations
 
-import errno
 import os
 import stat
 import tempfile

@@ -23,7 +23,7 @@ OBJECTS = {   # package -> (the object's mesh in pybullet_data, its URDF scale, 
     "teddy": ("teddy2_VHACD_CHs.obj", 0.1, "baseLink"),
     "mug": ("objects/mug_col.obj", 1.0, "base_link"),
 }
-SURFACE_TOLERANCE = 0.005   # m: a contact lies on the object's surface, within the contact threshold
+SURFACE_TOLERANCE = 1e-5    # m: a contact lies on the object's (mesh) surface
 
 
 @pytest.fixture(scope="module")
@@ -55,7 +55,7 @@ def test_pr2_gripper_plans_on_a_mesh_object(analysis, pybullet_data, name):
     for g in result.grasps:
         assert [c.criterion for c in g.criteria] == ["ForceClosure"]
         assert all(c.value is not None for c in g.criteria)
-    # issue 11 adds: assert any(g.passed for g in result.grasps)
+    assert any(g.passed for g in result.grasps)      # true mesh contacts: a jaw pair can hold it
 
 
 def test_franka_hand_from_its_xacro_plans(analysis):

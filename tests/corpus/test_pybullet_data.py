@@ -25,6 +25,10 @@ KNOWN_BROKEN = {
     "quadruped/quadruped.urdf": "is revolute but has no <limit",
     "torus_deform.urdf": "the robot has no links",                    # a pybullet <deformable>
 }
+# Files whose URDF is sound but whose mesh is not: found when the workspace loads meshes.
+BROKEN_MESHES = {
+    "random_urdfs/168/168.urdf": "it has no triangles",               # 168.obj: every vertex is nan
+}
 
 
 @pytest.fixture(scope="module")
@@ -95,7 +99,10 @@ def test_one_workspace_imports_every_file(results, pybullet_data, tmp_path):
     codes = {d.code for d in analysis.diagnostics}
     assert codes <= {"urdf-quirk", "urdf-invalid", "urdf-mesh-missing"}, codes
     failing = {names[d.span.line] for d in analysis.diagnostics if d.severity == "error"}
-    assert failing == set(KNOWN_BROKEN)
+    assert failing == set(KNOWN_BROKEN) | set(BROKEN_MESHES)
+    for d in analysis.diagnostics:
+        if names[d.span.line] in BROKEN_MESHES and d.severity == "error":
+            assert BROKEN_MESHES[names[d.span.line]] in d.message, d.message
 
 
 def test_duck_and_lego_are_both_cube_urdf(pybullet_data, tmp_path):
