@@ -45,7 +45,7 @@ def workspace_analysis(request: dict):
     if not isinstance(files, list):
         return analyze(request.get("roots", ()), overlays=overlays or None, package_path=package_path)
     parsed, unreadable = parse_sources(sorted(set(map(str, files)) | set(overlays)), overlays)
-    analysis = analyze(files=parsed, package_path=package_path)
+    analysis = analyze(request.get("roots", ()), files=parsed, package_path=package_path)   # roots: the path policy
     return with_diagnostics(analysis, unreadable) if unreadable else analysis
 
 

@@ -79,18 +79,13 @@ def parse_options(options: Any, base: Settings = DEFAULTS) -> tuple[Settings, li
         "samples": number(plan, "samples", "plan.samples", 1, MAX_SAMPLES, base.samples, DEFAULTS.samples),
         "seed": number(plan, "seed", "plan.seed", 0, MAX_SEED, base.seed, DEFAULTS.seed),
     }
-    if "showReport" in plan:
-        if isinstance(plan["showReport"], bool):
-            changes["show_report"] = plan["showReport"]
-        else:
-            warnings.append(f"gddl.plan.showReport: {_show(plan['showReport'])} is not true or false; using true")
-            changes["show_report"] = DEFAULTS.show_report
-    if "showMessages" in plan:
-        if isinstance(plan["showMessages"], bool):
-            changes["show_messages"] = plan["showMessages"]
-        else:
-            warnings.append(f"gddl.plan.showMessages: {_show(plan['showMessages'])} is not true or false; using true")
-            changes["show_messages"] = DEFAULTS.show_messages
+    for key, name in (("showReport", "show_report"), ("showMessages", "show_messages")):
+        if key in plan:
+            if isinstance(plan[key], bool):
+                changes[name] = plan[key]
+            else:
+                warnings.append(f"gddl.plan.{key}: {_show(plan[key])} is not true or false; using true")
+                changes[name] = getattr(DEFAULTS, name)
     if "packagePath" in options:
         packages = options["packagePath"]
         if isinstance(packages, str):
