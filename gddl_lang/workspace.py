@@ -91,7 +91,7 @@ class Workspace:
                  package_path: Iterable[str] = ()) -> None:
         from .analysis import STDLIB_PATH, stdlib
         self.run_checks = run_checks
-        self.policy = policy or PathPolicy()       # where imports and meshes may be read from
+        self._policy = policy or PathPolicy()      # where imports and meshes may be read from
         self.package_path = tuple(package_path)   # folders searched first for package:// URIs
         self.stdlib_path = STDLIB_PATH
         self.index = SymbolIndex()
@@ -111,6 +111,13 @@ class Workspace:
         self.update({STDLIB_PATH: self._std})
 
     # -- public ------------------------------------------------------------------------
+
+    @property
+    def policy(self) -> PathPolicy:
+        """The workspace's path policy, with the package path folders readable too."""
+        if not self._policy.roots:
+            return self._policy
+        return PathPolicy(tuple(dict.fromkeys(self._policy.roots + self.package_path)))
     def update(self, changes: Mapping[str, FileSyntax | str | None],
                urdf_changed: Iterable[str] = ()) -> Update:
         """Apply changes (path -> new text or parsed file, or None to remove the file) and
