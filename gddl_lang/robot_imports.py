@@ -72,7 +72,7 @@ def problems(fs: FileSyntax, package_path: tuple[str, ...] = (),
     policy = policy or PathPolicy()
     for imp, ri in file_imports(fs):
         try:
-            policy.check(ri.path, "imported file")
+            policy.check(Path(fs.path).parent / imp.path, "imported file")   # as written: says where it resolves
         except Refused as err:
             yield Diagnostic("path-outside-workspace" if err.code == "path-outside-workspace" else "urdf-not-found",
                              str(err), imp.span)
