@@ -1,16 +1,26 @@
 """How to fix the syntax errors new users meet most, said in the message: a comma
-between members, `m/s` for a unit, a number without its unit."""
+between members, `m/s` for a unit, a number without its unit, a misspelt enum word."""
 from __future__ import annotations
 
+import difflib
 import re
 
 _NUMBER_BEFORE = re.compile(r"(?:^|[\s(,:])[-+]?(?:\d+\.\d*|\.\d+|\d+)(?:[eE][-+]?\d+)?\s*$")
+_WORD = re.compile(r"[A-Za-z_]\w*")
 _UNIT_BEFORE = re.compile(r"\d\s*[A-Za-z_]\w*(?:\^-?\d+)?(?:\.[A-Za-z_]\w*(?:\^-?\d+)?)*\s*$")
 
 
-def syntax_hint(text: str, offset: int, start: int = 0) -> str:
+def syntax_hint(text: str, offset: int, start: int = 0, keywords: tuple[str, ...] = ()) -> str:
     """A sentence saying how to fix the syntax error at `offset` (text[start:] is the
-    declaration), or ''."""
+    declaration), or ''. `keywords` are the words the grammar accepted there."""
+    word = _WORD.match(text, offset)
+    if word and keywords:
+        # An enum value in the wrong case (`required`, `positive`): the enum word, not a
+        # name from elsewhere in the workspace.
+        same = [k for k in keywords if k.lower() == word.group().lower()]
+        close = same or difflib.get_close_matches(word.group(), keywords, n=1, cutoff=0.6)
+        if close:
+            return f"; did you mean '{close[0]}'?"
     before = text[max(start, offset - 80):offset]
     at = text[offset:offset + 1]
     if at == "/" and _UNIT_BEFORE.search(before):

@@ -21,6 +21,7 @@ GRAMMAR = Path(__file__).with_name("gddl.tx")
 class SyntaxProblem:
     offset: int          # code-point offset into the parsed text
     message: str
+    keywords: tuple[str, ...] = ()   # the keywords that would have been accepted there
 
 
 @lru_cache(maxsize=1)
@@ -38,7 +39,7 @@ def parse(text: str):
     try:
         return metamodel().model_from_str(text), None
     except TextXSyntaxError as err:
-        return None, SyntaxProblem(_offset(text, err.line, err.col), _message(err))
+        return None, SyntaxProblem(_offset(text, err.line, err.col), _message(err), _keywords(err))
     except TextXError as err:  # pragma: no cover - other textX errors are bugs of ours
         return None, SyntaxProblem(0, f"cannot parse: {err}")
     except RecursionError:
@@ -64,6 +65,17 @@ _RULE_WORDS = {"QNAME": "a name", "ID": "a name", "DECLNAME": "a declaration nam
                "FRAMENAME": "a frame {name}", "ORIENTNAME": "an orientation frame [name]",
                "NUM": "a number", "INTEGER": "an integer", "STRING": "a string",
                "IMPORTNAME": "a package name", "EOF": "end of file"}
+
+
+def _keywords(err: TextXSyntaxError) -> tuple[str, ...]:
+    """The keywords (enum words such as `Required`, `Positive`) textX expected."""
+    out = []
+    for rule in getattr(err, "expected_rules", None) or []:
+        text = getattr(rule, "to_match", None)
+        name = getattr(rule, "rule_name", "") or ""
+        if isinstance(text, str) and not name.isupper() and re.fullmatch(r"[A-Za-z_]\w*", text):
+            out.append(text)
+    return tuple(dict.fromkeys(out))
 
 
 def _message(err: TextXSyntaxError) -> str:

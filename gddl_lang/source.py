@@ -116,7 +116,7 @@ def _recover(text: str, path: str, index: LineIndex, start: int, end: int, names
         declared = _DECLARED.match(chunk)
         if declared:          # references to it are not reported again (no cascade)
             out.skipped.append(declared.group(1).strip("{}[] \t"))
-        hint = syntax_hint(text, a + problem.offset, a) if problem.offset <= len(chunk) else ""
+        hint = syntax_hint(text, a + problem.offset, a, problem.keywords) if problem.offset <= len(chunk) else ""
         out.diagnostics.append(Diagnostic(
             "syntax-error", f"{problem.message}{hint} (in the declaration starting '{first}'; "
             "it is skipped until fixed)", index.span(path, where, max(stop, where + 1))))

@@ -389,8 +389,9 @@ class Workspace:
 
 def _lost_to_syntax_error(text: str, skipped: frozenset[str]) -> bool:
     """True when a reference names a declaration skipped for a syntax error: that error
-    is reported once, not again at every use."""
-    return bool(skipped) and text.rsplit(".", 1)[-1].strip("{}[] \t") in skipped
+    is reported once, not again at every use. A member of a skipped declaration
+    (`spray_task.carry` of a skipped `spray_task`) is lost with it."""
+    return bool(skipped) and any(part.strip("{}[] \t") in skipped for part in text.split("."))
 
 
 def _order(path: str, stdlib_path: str) -> tuple:
