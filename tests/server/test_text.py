@@ -1,6 +1,9 @@
-"""Document text with the LSP's line ends ("\\r\\n", "\\n", "\\r"; nothing else) and NUL
-bytes: unit tests of `server/text.py` and the real server on such documents."""
+"""Document text with the LSP's line ends ("\\r\\n", "\\n", "\\r"; nothing else), NUL
+bytes and a UTF-8 BOM: unit tests of `server/text.py` and the real server on such
+documents (issue 18, item 9)."""
 from __future__ import annotations
+
+import time
 
 from lsprotocol import types as lsp
 
@@ -78,3 +81,77 @@ def test_nul_bytes_are_text_like_any_other(tmp_path):
     finally:
         client.close()
     assert b"Traceback" not in client.stderr
+
+
+def published(client: RawClient, uri: str, timeout: float = 15.0) -> list[dict]:
+    """The diagnostics last published for `uri`, waiting (bounded) for a first publication:
+    each round trip of a cheap request lets the frames before it arrive."""
+    deadline = time.monotonic() + timeout
+    while True:
+        client.call("textDocument/documentSymbol", {"textDocument": {"uri": uri}})
+        got = [m["params"]["diagnostics"] for m in client.seen
+               if m.get("method") == "textDocument/publishDiagnostics" and m["params"]["uri"] == uri]
+        if got or time.monotonic() > deadline:
+            assert got, f"no diagnostics published for {uri} in {timeout} s"
+            return got[-1]
+        time.sleep(0.1)
+
+
+def _keyed(diagnostics: list[dict]) -> list[tuple]:
+    return sorted((d.get("code"), d["message"], d["range"]["start"]["line"], d["range"]["start"]["character"],
+                   d["range"]["end"]["line"]) for d in diagnostics)
+
+
+BODY = "[o]: OrientationFrame\nf: Frame(missing_point, [o])\nb: Affordance {}\n"
+
+
+def diagnostics_of(folder, name: str, text: str) -> list[dict]:
+    """What the real server publishes for `text` opened as `name` alone in `folder`."""
+    folder.mkdir()
+    client = RawClient()
+    try:
+        client.initialize(folder)
+        uri = (folder / name).as_uri()
+        open_doc(client, uri, text)
+        got = published(client, uri)
+        symbols = client.call("textDocument/documentSymbol", {"textDocument": {"uri": uri}})["result"]
+        assert len(symbols) == 3, symbols
+        hover = client.call("textDocument/hover", {"textDocument": {"uri": uri}, "position": {"line": 1, "character": 0}})
+        assert hover["result"] is not None
+    finally:
+        client.close()
+    assert b"Traceback" not in client.stderr
+    return got
+
+
+def test_a_bom_document_gets_the_diagnostics_of_the_same_text_without_it(tmp_path):
+    want = diagnostics_of(tmp_path / "plain", "a.gddl", BODY)
+    assert [d.get("code") for d in want] == ["unresolved-reference"]
+    # no syntax error; the positions (all on line 1, after the BOM's line) agree
+    assert _keyed(diagnostics_of(tmp_path / "bom", "a.gddl", "\ufeff" + BODY)) == _keyed(want)
+
+
+def test_nul_in_a_document_and_in_an_import_path_gives_diagnostics(tmp_path):
+    client = RawClient()
+    try:
+        client.initialize(tmp_path)
+        doc = (tmp_path / "nul.gddl").as_uri()
+        open_doc(client, doc, 'import "urdf/ro\0bot.urdf"\nimport "pkg\0.*"\nx: Aff\0ordance {}\n')
+        got = published(client, doc)
+        assert sorted((d["range"]["start"]["line"], d.get("code")) for d in got) == [
+            (0, "import-not-found"), (1, "import-not-found"), (2, "syntax-error")], got
+        assert all("NUL" in d["message"] for d in got if d.get("code") == "import-not-found")
+        for line, width in ((0, 26), (1, 16), (2, 18)):
+            for ch in range(0, width, 3):
+                for method in ("textDocument/hover", "textDocument/completion", "textDocument/definition"):
+                    reply = client.call(method, {"textDocument": {"uri": doc}, "position": {"line": line, "character": ch}})
+                    assert "result" in reply, reply
+    finally:
+        client.close()
+    assert b"Traceback" not in client.stderr
+
+
+def test_cr_only_line_ends_place_diagnostics_on_the_clients_lines(tmp_path):
+    want = diagnostics_of(tmp_path / "lf", "a.gddl", BODY)
+    assert [d["range"]["start"]["line"] for d in want] == [1]
+    assert _keyed(diagnostics_of(tmp_path / "cr", "a.gddl", BODY.replace("\n", "\r"))) == _keyed(want)
