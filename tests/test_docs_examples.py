@@ -38,7 +38,7 @@ def test_the_language_reference_has_a_composing_example():
     assert any(where.startswith("language.md:") for where, _ in _composing_blocks())
 
 
-@pytest.mark.parametrize("where,block", _composing_blocks(), ids=lambda v: v if ":" in v else "")
+@pytest.mark.parametrize("where,block", [pytest.param(w, b, id=w) for w, b in _composing_blocks()])
 def test_docs_example_composes(tmp_path, capsys, where, block):
     for name in BASES:
         shutil.copytree(EXAMPLES / name, tmp_path / name)
