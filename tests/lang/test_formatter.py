@@ -35,7 +35,7 @@ SPRAY_WORKSPACE = getattr(conftest, "SPRAY_WORKSPACE", [conftest.EXAMPLES / "spr
 
 def _doc_blocks() -> list[tuple[str, str]]:
     text = (ROOT / "docs" / "language.md").read_text(encoding="utf-8")
-    blocks = re.findall(r"```gddl\n(.*?)```", text, re.S)
+    blocks = re.findall(r"```gddl[^\n]*\n(.*?)```", text, re.S)
     return [(f"language.md#{i}", b) for i, b in enumerate(blocks) if parse(b)[1] is None]
 
 
