@@ -137,10 +137,12 @@ class GddlServer(LanguageServer):
         return [action for provider in self.action_providers for action in provider(path, params)]
 
     # -- requests --------------------------------------------------------------------------
-    def request(self, method: str, options: Any = None, default: Any = None, fresh: bool = True):
+    def request(self, method: str, options: Any = None, default: Any = None, fresh: bool = True,
+                whole: bool = False):
         """Register `fn(params)` for `method`: waits for the workspace and, when `fresh`,
         for the analysis of pending edits (`settle`: answers should match the client's
-        text), logs failures."""
+        text; with `whole`, every file's, as a rename that edits other files needs), logs
+        failures."""
         def register(fn: Callable):
             @self.feature(method, options)
             @functools.wraps(fn)
@@ -152,7 +154,7 @@ class GddlServer(LanguageServer):
                 if not self.ready.is_set():
                     return default
                 if fresh and self.unsettled():
-                    yield self.settle, (_document_path(params),), None
+                    yield self.settle, (None if whole else _document_path(params),), None
                 try:
                     return fn(params)
                 except Exception as err:   # never let one request take the server down

@@ -43,7 +43,7 @@ def register(server) -> None:
         spans = nav.references(server.analysis, *at, include_declaration=params.context.include_declaration)
         return [server.location(span) for span in spans]
 
-    @server.request(lsp.TEXT_DOCUMENT_PREPARE_RENAME)
+    @server.request(lsp.TEXT_DOCUMENT_PREPARE_RENAME, whole=True)
     def prepare_rename(params: lsp.PrepareRenameParams):
         at = where(params)
         if at is None:
@@ -54,7 +54,7 @@ def register(server) -> None:
             return None
         return server.range(result)
 
-    @server.request(lsp.TEXT_DOCUMENT_RENAME, options=lsp.RenameOptions(prepare_provider=True))
+    @server.request(lsp.TEXT_DOCUMENT_RENAME, options=lsp.RenameOptions(prepare_provider=True), whole=True)
     def rename(params: lsp.RenameParams):
         at = where(params)
         if at is None:

@@ -170,7 +170,8 @@ def test_rename_edits_every_file(page):
     name = re.search(r"^(\w+)\s*:\s*Affordance", text, re.M).group(1)
     go_to(page, text, name, 1)
     page.keyboard.press("F2")
-    page.wait_for_selector(".rename-box input")
+    # type only once the rename box has the focus: before, keys go to the editor itself
+    page.wait_for_selector(".rename-box input:focus")
     page.keyboard.press("Control+A")
     page.keyboard.type(name + "_renamed")
     page.keyboard.press("Enter")

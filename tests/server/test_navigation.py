@@ -154,3 +154,36 @@ async def test_formatting_is_canonical_and_refused_on_broken_text(client, worksp
     assert not edits
     replace_all(client, uri, text, version=3)
     client.text_document_did_close(lsp.DidCloseTextDocumentParams(text_document=lsp.TextDocumentIdentifier(uri=uri)))
+
+
+async def test_rename_after_an_edited_and_reverted_file_still_edits_every_file(client, workspace_dir):
+    """As in VS Code: completion edits in object.gddl (a name deleted character by character,
+    another typed, undone), the file reverted; a rename then still edits every file."""
+    obj = workspace_dir / "spray_bottle" / "object.gddl"
+    original = obj.read_text()
+    uri = open_doc(client, obj, original, version=1)
+    marker = "link: spray_bottle.base_link"
+    start = position_of(original, marker, len(marker))
+    version = 1
+    for k in range(len("base_link")):       # Backspace, one character at a time
+        version += 1
+        at = lsp.Position(line=start.line, character=start.character - k - 1)
+        client.text_document_did_change(lsp.DidChangeTextDocumentParams(
+            text_document=lsp.VersionedTextDocumentIdentifier(uri=uri, version=version),
+            content_changes=[lsp.TextDocumentContentChangePartial(
+                range=lsp.Range(start=at, end=lsp.Position(line=at.line, character=at.character + 1)), text="")]))
+    version += 1
+    typed = lsp.Position(line=start.line, character=start.character - len("base_link"))
+    client.text_document_did_change(lsp.DidChangeTextDocumentParams(
+        text_document=lsp.VersionedTextDocumentIdentifier(uri=uri, version=version),
+        content_changes=[lsp.TextDocumentContentChangePartial(range=lsp.Range(start=typed, end=typed),
+                                                              text="trigger_link")]))
+    version += 1
+    replace_all(client, uri, original, version)   # File: Revert File
+    path = workspace_dir / "spray_bottle" / "affordances.gddl"
+    text = path.read_text()
+    open_doc(client, path, text)
+    edit = await client.text_document_rename_async(lsp.RenameParams(
+        text_document=doc_id(path), position=position_of(text, "transport_affordance", 2), new_name="moved_affordance"))
+    files = {u.rsplit("/", 1)[-1] for u in edit.changes}
+    assert {"affordances.gddl", "object.gddl", "task.gddl"} <= files, files
