@@ -26,6 +26,7 @@ from ..settings import MAX_SAMPLES, MAX_SEED
 COMMAND = "gddl.planGrasp"
 CANCEL = "gddl.cancelPlan"
 KILL_GRACE = 0.3      # seconds between SIGTERM and SIGKILL of a cancelled plan
+STOP_WAIT = 10.0   # s: a new plan waits this long for a cancelled one of the same specification to stop
 MAX_RESULT_BYTES = 64 * 2**20     # a saved .gddl/results/<spec>.json
 log = logging.getLogger("gddl-lsp")
 
@@ -140,7 +141,7 @@ async def run_plan(server, arg) -> dict:
     running = server.plans.get(spec.qname)
     if running is not None and running.cancelled:   # cancelled, still stopping its processes
         try:
-            await asyncio.wait_for(running.ended.wait(), 2 * KILL_GRACE + 1)
+            await asyncio.wait_for(running.ended.wait(), STOP_WAIT)
         except asyncio.TimeoutError:
             pass
     if spec.qname in server.plans:
