@@ -66,21 +66,6 @@ class Settings:
         return asdict(self)
 
 
-def settings_from_json(data: Any, base: Settings = Settings()) -> Settings:
-    """Settings from a result's or a request's ``settings`` object; missing keys keep
-    ``base``.  Raises ValueError on a value of the wrong type."""
-    if not isinstance(data, dict):
-        return base
-    fields = {}
-    for key, kind in (("contact_threshold", float), ("tolerance", float), ("max_backoff", float),
-                      ("cone_edges", int), ("contact_model", str)):
-        if key in data:
-            fields[key] = kind(data[key])
-    if "sweep_step" in data:
-        fields["sweep_step"] = None if data["sweep_step"] is None else float(data["sweep_step"])
-    return replace(base, **fields)
-
-
 def length_setting(text: str, what: str) -> float:
     """A length given as GDDL text (``0.2mm``) in metres; ValueError saying why not."""
     from gddl_lang.analysis import standard_quantity
