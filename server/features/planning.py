@@ -39,6 +39,13 @@ class Run:
     events: list = field(default_factory=list)
     stop: asyncio.Future = field(default_factory=asyncio.Future)   # set by gddl.cancelPlan
     ended: asyncio.Event = field(default_factory=asyncio.Event)   # its processes are gone
+    task: asyncio.Task | None = None      # the command's task (its cancellation may be pending)
+
+    def stopping(self) -> bool:
+        """Cancelled, or its task asked to cancel ($/cancelRequest answered, the task not
+        yet resumed to see it)."""
+        pending = getattr(self.task, "cancelling", None)
+        return self.cancelled or bool(pending and pending())
 
 
 def register(server) -> None:
@@ -139,7 +146,7 @@ async def run_plan(server, arg) -> dict:
         return outcome(server, "refused", f"'{spec.name}' has {len(errors)} error(s) to fix before planning; "
                        f"first: {where}: {first.message}", level=lsp.MessageType.Warning, reason="errors")
     running = server.plans.get(spec.qname)
-    if running is not None and running.cancelled:   # cancelled, still stopping its processes
+    if running is not None and running.stopping():   # cancelled, still stopping its processes
         try:
             await asyncio.wait_for(running.ended.wait(), STOP_WAIT)
         except asyncio.TimeoutError:
@@ -152,7 +159,7 @@ async def run_plan(server, arg) -> dict:
     seed = min(max(0, _int(arg.get("seed"), server.settings.seed)), MAX_SEED)
     folder = results_folder(server, path)
     out, report = folder / f"{_file_name(spec.qname)}.json", folder / f"{_file_name(spec.qname)}.md"
-    run = Run(spec.qname)
+    run = Run(spec.qname, task=asyncio.current_task())
     server.plans[spec.qname] = run
     _refresh_lenses(server)                 # "Planning…" while it runs
     token = str(uuid.uuid4())
