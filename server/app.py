@@ -32,6 +32,7 @@ from .protocol import GddlProtocol
 from .text import analysed_text
 from .positions import UTF16, Positions, span_range
 from .settings import Settings, parse_options
+from .waiting import wait_at_most
 
 log = logging.getLogger("gddl-lsp")
 VERSION = "0.1.0"
@@ -174,10 +175,7 @@ class GddlServer(LanguageServer):
         return lsp.WorkspaceEdit(changes=changes)
 
     async def _wait_ready(self) -> None:
-        try:
-            await asyncio.wait_for(self.ready.wait(), timeout=120)
-        except asyncio.TimeoutError:
-            pass
+        await wait_at_most(self.ready.wait(), 120)
 
     def log_error(self, message: str) -> None:
         log.error("%s\n%s", message, traceback.format_exc())
@@ -327,9 +325,7 @@ class GddlServer(LanguageServer):
             if left <= 0:
                 return
             self.flush()
-            try:
-                await asyncio.wait_for(asyncio.shield(self._settled.wait()), left)
-            except asyncio.TimeoutError:
+            if not await wait_at_most(self._settled.wait(), left):
                 return
 
     def publish_all(self) -> None:

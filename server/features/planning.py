@@ -22,6 +22,7 @@ from gddl_lang.diagnostics import ERROR
 
 from ..convert import path_to_uri, uri_to_path
 from ..settings import MAX_SAMPLES, MAX_SEED
+from ..waiting import wait_at_most
 
 COMMAND = "gddl.planGrasp"
 CANCEL = "gddl.cancelPlan"
@@ -147,10 +148,7 @@ async def run_plan(server, arg) -> dict:
                        f"first: {where}: {first.message}", level=lsp.MessageType.Warning, reason="errors")
     running = server.plans.get(spec.qname)
     if running is not None and running.stopping():   # cancelled, still stopping its processes
-        try:
-            await asyncio.wait_for(running.ended.wait(), STOP_WAIT)
-        except asyncio.TimeoutError:
-            pass
+        await wait_at_most(running.ended.wait(), STOP_WAIT)
     if spec.qname in server.plans:
         return outcome(server, "refused", f"a plan of '{spec.name}' is already running",
                        level=lsp.MessageType.Warning, reason="running")
@@ -190,6 +188,9 @@ async def _execute(server, run: Run, token, request: dict) -> dict | None:
         run.process = await asyncio.create_subprocess_exec(
             sys.executable, "-m", "planner.job", request_path, stdout=asyncio.subprocess.PIPE,
             stderr=asyncio.subprocess.DEVNULL, start_new_session=True, cwd=str(Path(__file__).resolve().parents[2]))
+        if run.stopping():      # cancelled while the process started
+            await _kill(run.process)
+            return None
         cancel = asyncio.wrap_future(server.work_done_progress.tokens[token]) if token else asyncio.Future()
         last = None
         while True:
@@ -234,11 +235,12 @@ async def _kill(process: asyncio.subprocess.Process) -> None:
             os.killpg(process.pid, sig)
         except (ProcessLookupError, PermissionError):
             return
-        try:
-            await asyncio.wait_for(process.wait(), KILL_GRACE)
-            return
-        except asyncio.TimeoutError:
-            continue
+        if await wait_at_most(process.wait(), KILL_GRACE):
+            break
+    try:        # the leader is gone: nothing else of its group may outlive it
+        os.killpg(process.pid, signal.SIGKILL)
+    except (ProcessLookupError, PermissionError):
+        pass
 
 
 def _finish(server, spec, run: Run, done: dict | None, token) -> dict:

@@ -74,6 +74,10 @@ def test_samples_in_command_arguments_are_capped(planner_server):
     """10**12 samples reach the planner as the settings' maximum (the job's request file)."""
     from server.settings import MAX_SAMPLES
     client, root = planner_server
+    deadline = time.monotonic() + 10
+    while descendants(client.proc.pid):     # the job found below must be this test's
+        assert time.monotonic() < deadline, "an earlier plan's processes still run"
+        time.sleep(0.02)
     msg_id = plan(client, root, 10**12)
     deadline, request = time.monotonic() + 30, None
     while request is None:
