@@ -14,7 +14,6 @@ from pathlib import Path
 import numpy as np
 
 from gddl_lang.analysis import analyze
-from gddl_lang.cli import add_package_path_argument, format_text, package_path
 from gddl_lang.files import output_problem
 
 from planner.plan import PlanError, plan
@@ -22,11 +21,14 @@ from planner.problem import Problem, ProblemError, build_problem, find_specifica
 from planner.result import GraspResult, PlanResult, write_json
 from planner.settings import CONTACT_MODELS, Settings, make_settings
 
+from .diagnostic_text import format_text, related_lines
+from .package_path import add_package_path_argument, package_path
+
 TABLE_ROWS = 10
 
 
-def register(subparsers) -> None:
-    """Add `gddl plan` to the `gddl` command line (called by gddl_lang.cli)."""
+def add_parser(subparsers) -> None:
+    """Add `gddl plan` to the `gddl` command line."""
     p = subparsers.add_parser(
         "plan", help="plan grasps for a GraspSpecification and rank them",
         description="Simulate grasps of a GraspSpecification (approach, close, contacts) and "
@@ -41,7 +43,7 @@ def register(subparsers) -> None:
     p.add_argument("--render", help="draw the best grasp to this PNG file")
     add_settings_arguments(p)
     add_package_path_argument(p)
-    p.set_defaults(func=cmd_plan)
+    p.set_defaults(func=run)
 
 
 def add_settings_arguments(p) -> None:
@@ -75,7 +77,7 @@ def _positive(text: str) -> int:
     return value
 
 
-def cmd_plan(args) -> int:
+def run(args) -> int:
     """`gddl plan`: every failure that is not a verdict exits 2 with a one-line message,
     and a closed stdout (`gddl plan ... | head`) ends quietly once the files are written."""
     try:
@@ -167,17 +169,10 @@ def _plan(args) -> int:
 def _report_error(error: ProblemError) -> int:
     for d in error.diagnostics:
         print(format_text(d))
-        for r in d.related:
-            print(f"    {_display(r.span.path)}:{r.span.line + 1}:{r.span.col + 1}: note: {r.message}")
+        for line in related_lines(d):
+            print(line)
     print(f"gddl plan: {error.reason}", file=sys.stderr)
     return 2
-
-
-def _display(path: str) -> str:
-    try:
-        return os.path.relpath(path)
-    except ValueError:
-        return path
 
 
 def print_table(result: PlanResult, rows: int = TABLE_ROWS) -> None:

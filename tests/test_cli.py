@@ -5,7 +5,7 @@ import json
 import subprocess
 import sys
 
-from gddl_lang.cli import main
+from gddl_cli.main import main
 
 from .conftest import SPRAY_WORKSPACE
 
@@ -39,7 +39,7 @@ def test_usage_errors_exit_two(tmp_path):
 
 
 def test_console_script_runs_on_the_example():
-    run = subprocess.run([sys.executable, "-m", "gddl_lang.cli", "check", *map(str, SPRAY_WORKSPACE)],
+    run = subprocess.run([sys.executable, "-m", "gddl_cli", "check", *map(str, SPRAY_WORKSPACE)],
                          capture_output=True, text=True)
     assert "Traceback" not in run.stderr
     assert "11 file(s) checked" in run.stderr

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 
-from gddl_lang.cli import main
+from gddl_cli.main import main
 
 from .conftest import EXAMPLES, ROOT
 

@@ -12,7 +12,7 @@ import pytest
 import trimesh
 
 from gddl_lang.analysis import analyze
-from gddl_lang.cli import main as gddl
+from gddl_cli.main import main as gddl
 from planner.plan import plan
 
 from .conftest import WORKSPACES

@@ -8,7 +8,7 @@ import stat
 
 import pytest
 
-from gddl_lang.cli import main
+from gddl_cli.main import main
 from gddl_lang.files import ChangedOnDisk, write_atomic
 
 UGLY = 'p:   Point\nq: Point\n'

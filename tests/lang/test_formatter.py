@@ -16,7 +16,7 @@ import pytest
 
 from gddl_lang import files, formatter
 from gddl_lang.analysis import analyze, discover
-from gddl_lang.cli import main
+from gddl_cli.main import main
 from gddl_lang.formatter import INDENT, format_text
 from gddl_lang.parser import parse
 from gddl_lang.source import parse_file

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from gddl_lang.analysis import analyze
-from gddl_lang.cli import main as gddl
+from gddl_cli.main import main as gddl
 from gddl_lang.ide.fixes import fixes
 from gddl_lang.workspace import Workspace
 

@@ -72,7 +72,7 @@ def test_gddl_check_honours_gddlignore(tmp_path):
     tree(tmp_path, "ok.gddl")
     (tmp_path / "cases").mkdir()
     (tmp_path / "cases" / "broken.gddl").write_text("broken: Object {\n")
-    check = [sys.executable, "-m", "gddl_lang.cli", "check", str(tmp_path)]
+    check = [sys.executable, "-m", "gddl_cli", "check", str(tmp_path)]
     assert subprocess.run(check, capture_output=True, cwd=REPO).returncode == 1
     (tmp_path / ".gddlignore").write_text("cases/\n")
     done = subprocess.run(check, capture_output=True, text=True, cwd=REPO)

@@ -7,7 +7,7 @@ import shutil
 
 import pytest
 
-from gddl_lang.cli import main
+from gddl_cli.main import main
 from planner.plan import PlanCancelled, PlanError, plan
 from planner.result import read_json, write_json
 

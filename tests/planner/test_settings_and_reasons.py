@@ -8,7 +8,7 @@ import shutil
 import pytest
 
 from gddl_lang.analysis import analyze, standard_quantity
-from gddl_lang.cli import main
+from gddl_cli.main import main
 from planner.criteria import rigid_group
 from planner.kinematics import kinematic_tree
 from planner.plan import PlanError, plan

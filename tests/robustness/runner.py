@@ -38,7 +38,7 @@ def _alarm(signum, frame):
 
 
 def run_case(case: dict) -> dict:
-    from gddl_lang.cli import main
+    from gddl_cli.main import main
     out, err = io.StringIO(), io.StringIO()
     opened.clear()
     code, escaped = None, None

@@ -236,7 +236,7 @@ def test_a_broken_pipe_keeps_the_results_file(tmp_path):
     ws.mkdir()
     mug_workspace(ws)
     out = tmp_path / "r.json"
-    plan = subprocess.Popen([sys.executable, "-m", "gddl_lang.cli", "plan", str(ws), "--spec", SPEC, "--samples",
+    plan = subprocess.Popen([sys.executable, "-m", "gddl_cli", "plan", str(ws), "--spec", SPEC, "--samples",
                              "2", "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     plan.stdout.close()                  # the reader is gone before the first line
     try:

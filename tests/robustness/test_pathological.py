@@ -48,7 +48,7 @@ def test_pathological_text(tmp_path, name):
     text, code, syntax, unresolved_refs = CASES[name]
     path = tmp_path / f"{name}.gddl"
     path.write_text(text, encoding="utf-8")
-    done = subprocess.run([sys.executable, "-m", "gddl_lang.cli", "check", str(path)], capture_output=True,
+    done = subprocess.run([sys.executable, "-m", "gddl_cli", "check", str(path)], capture_output=True,
                           text=True, timeout=120)
     out = done.stdout
     assert "Traceback" not in done.stderr and "internal-error" not in out, done.stderr[-2000:] + out[-2000:]
@@ -72,7 +72,7 @@ def test_a_gddl_file_that_cannot_be_read_is_a_diagnostic(tmp_path, kind):
     else:
         os.symlink("/dev/zero", path)
     (tmp_path / "good.gddl").write_text(AFTER, encoding="utf-8")
-    done = subprocess.run([sys.executable, "-m", "gddl_lang.cli", "check", str(path), str(tmp_path / "good.gddl")],
+    done = subprocess.run([sys.executable, "-m", "gddl_cli", "check", str(path), str(tmp_path / "good.gddl")],
                           capture_output=True, text=True, timeout=60)
     assert "Traceback" not in done.stderr and done.returncode == 1, done.stderr
     reason = {"fifo": "not a regular file", "too-large": "the limit is 16 MB", "dev-zero-link": "not a regular file"}

@@ -1,0 +1,43 @@
+"""`gddl check PATH... [--format text|json]`: analyse a workspace and print its
+diagnostics. Exit codes: 0 no errors, 1 errors, 2 usage errors."""
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+from gddl_lang.analysis import analyze
+from gddl_lang.diagnostics import ERROR
+
+from .diagnostic_text import as_json, format_text, related_lines
+from .package_path import add_package_path_argument, package_path
+
+
+def add_parser(subparsers) -> None:
+    check = subparsers.add_parser("check", help="analyse .gddl files or folders and print diagnostics")
+    check.add_argument("paths", nargs="+", help=".gddl files or folders (every .gddl file under them)")
+    check.add_argument("--format", choices=("text", "json"), default="text")
+    add_package_path_argument(check)
+    check.set_defaults(func=run)
+
+
+def run(args) -> int:
+    missing = [p for p in args.paths if not Path(p).exists()]
+    if missing:
+        print(f"gddl check: no such file or folder: {', '.join(missing)}", file=sys.stderr)
+        return 2
+    analysis = analyze(args.paths, package_path=package_path(args))
+    diags = list(analysis.diagnostics)
+    if args.format == "json":
+        json.dump([as_json(d) for d in diags], sys.stdout, indent=2)
+        sys.stdout.write("\n")
+    else:
+        for d in diags:
+            print(format_text(d))
+            for line in related_lines(d):
+                print(line)
+        errors = sum(d.severity == ERROR for d in diags)
+        files = sum(1 for p in analysis.files if not p.endswith("stdlib/units.gddl"))
+        print(f"{files} file(s) checked: {errors} error(s), {len(diags) - errors} other diagnostic(s)",
+              file=sys.stderr)
+    return 1 if any(d.severity == ERROR for d in diags) else 0
