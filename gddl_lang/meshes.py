@@ -10,7 +10,8 @@ from typing import Iterator
 
 from .model import UrdfRobot
 from .paths import MAX_MESH_BYTES, PathPolicy, Refused, read_bytes
-from .urdf import UrdfProblem, resolve_mesh
+from .urdf import resolve_mesh
+from .urdf_problem import UrdfProblem
 
 # trimesh's loaders for the formats meshes of robots come in (file extension -> type)
 MESH_TYPES = {"stl": "stl", "obj": "obj", "ply": "ply", "off": "off", "dae": "dae", "glb": "glb",

@@ -21,19 +21,12 @@ from .model import UrdfGeometry, UrdfJoint, UrdfLink, UrdfRobot
 from .paths import MAX_SOURCE_BYTES, Refused, read_bytes
 from .packages import find_package, ros_package_path
 from .span import Span
+from .urdf_problem import UrdfProblem
 from .urdf_quirks import PYBULLET_GEOMETRY, Quirk, number_quirks, text_quirks, zero_size
+from .urdf_values import value_problems
 from .xacro_expand import expand as expand_xacro, is_xacro
 
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
-
-
-@dataclass(frozen=True)
-class UrdfProblem:
-    code: str           # urdf-not-found, urdf-invalid, urdf-mesh-missing, urdf-quirk, ...
-    message: str
-    line: int | None    # 1-based line in the URDF file (or in `path` when given)
-    severity: str = "error"
-    path: str | None = None   # the file the line is in, when not the imported one (xacro includes)
 
 
 @dataclass(frozen=True)
@@ -105,8 +98,7 @@ def _load(path: str, args: tuple, search: tuple, stamp: tuple) -> UrdfResult:
         quirks += _quirk_problems(numbers)
         data = etree.tostring(root)
     problems = quirks + _check_structure(root, Path(path), search)
-    from .urdf_values import value_problems     # numbers finite and in range (after the repairs)
-    problems += value_problems(root)
+    problems += value_problems(root)       # numbers finite and in range (after the repairs)
     if is_xacro(path):   # lines of the expansion are not the xacro's: name the element instead
         problems = [p if p.code == "urdf-quirk" else UrdfProblem(p.code, _xacro_message(p.message),
                                                                  None, p.severity) for p in problems]

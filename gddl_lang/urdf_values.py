@@ -7,7 +7,7 @@ from __future__ import annotations
 import math
 from typing import Iterator
 
-from .urdf import UrdfProblem
+from .urdf_problem import UrdfProblem
 
 MAX_MAGNITUDE = 1e6      # m, rad or kg: anything larger is a typo, and overflows the planner
 
