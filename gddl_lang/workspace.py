@@ -19,10 +19,14 @@ from typing import Iterable, Iterator, Mapping
 from . import model as m
 from .binder import Binder, SymbolIndex, file_scope
 from .diagnostics import Diagnostic, Related
+from .analysis_result import Analysis
+from .checks import run_checks
 from .evaluate import UnitEvaluator, evaluate
+from .guard import guarded, internal_error
 from .source import FileSyntax, parse_file
 from .urdf_hint import missing_import_hint
 from .paths import PathPolicy
+from .standard_library import STDLIB_PATH, stdlib, stdlib_units
 from . import robot_imports
 
 RANK_STDLIB, RANK_GDDL, RANK_URDF = 0, 1, 2
@@ -89,7 +93,6 @@ class Workspace:
 
     def __init__(self, run_checks: bool = True, policy: PathPolicy | None = None,
                  package_path: Iterable[str] = ()) -> None:
-        from .analysis import STDLIB_PATH, stdlib
         self.run_checks = run_checks
         self._policy = policy or PathPolicy()      # where imports and meshes may be read from
         self.package_path = tuple(package_path)   # folders searched first for package:// URIs
@@ -286,7 +289,6 @@ class Workspace:
                     if diag is not None and not _lost_to_syntax_error(use.ref.text, self.skipped):
                         diags.append(self._with_import_hint(diag, use.ref, path))
         except Exception as err:   # a bug of ours: reported, never raised at the user
-            from .analysis import internal_error
             diags.append(internal_error("name resolution", path, err))
         deps.discard(path)
         st.resolved, st.bind_diagnostics, st.deps = resolved, diags, frozenset(deps)
@@ -316,10 +318,8 @@ class Workspace:
         return {p for p in seen if p in self.files}
 
     def _evaluate(self, path: str) -> None:
-        from .analysis import guarded
         st = self.files[path]
         values, diags = {}, []
-        from .analysis import stdlib_units
         evaluator = UnitEvaluator(self._target, stdlib_units())
 
         def run() -> None:
@@ -347,7 +347,6 @@ class Workspace:
             self.duplicates.pop(qname, None)
 
     def _check(self, path: str, snapshot) -> None:
-        from .checks import run_checks
         st = self.files[path]
         extras: dict = {}
         st.check_diagnostics = run_checks(dataclasses.replace(snapshot, scope=frozenset({path})), extras)
@@ -355,7 +354,6 @@ class Workspace:
 
     # -- snapshots ---------------------------------------------------------------------
     def _snapshot(self):
-        from .analysis import Analysis
         files = {p: st.syntax for p, st in sorted(self.files.items(), key=lambda kv: _order(kv[0], self.stdlib_path))}
         resolved = _PerFile({p: st.resolved for p, st in self.files.items()})
         values = _PerFile({p: st.values for p, st in self.files.items()})

@@ -8,6 +8,7 @@ from __future__ import annotations
 from typing import Callable, Iterable
 
 from ..diagnostics import Diagnostic
+from ..guard import guarded
 
 Check = Callable[..., Iterable[Diagnostic]]
 
@@ -22,7 +23,6 @@ def _checks() -> list[Check]:
 
 
 def run_checks(analysis, extras: dict) -> list[Diagnostic]:
-    from ..analysis import guarded
     out: list[Diagnostic] = []
     for check in _checks():
         guarded(f"check {check.__name__}", "", out, lambda c=check: c(analysis, extras))
