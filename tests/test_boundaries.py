@@ -1,53 +1,134 @@
-"""The design's boundaries (DESIGN.md), enforced by walking imports."""
+"""The design's boundaries (docs/architecture.md), enforced by walking imports: layers
+import downward only, third-party engines sit behind one module each, and no two modules
+import each other, even through a chain or a function-level import."""
 from __future__ import annotations
 
 import ast
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-
-
-def _imports(path: Path) -> set[str]:
-    tree = ast.parse(path.read_text(encoding="utf-8"))
-    out = set()
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Import):
-            out.update(a.name.split(".")[0] for a in node.names)
-        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
-            out.add(node.module.split(".")[0])
-    return out
+PACKAGES = ("gddl_lang", "server", "planner", "gddl_cli")
+# What each layer must not import (the layers above it, and what only those know).
+FORBIDDEN = {
+    "gddl_lang": {"server", "planner", "gddl_cli", "pygls", "lsprotocol", "fcl"},
+    "planner": {"server", "gddl_cli", "textx", "pygls", "lsprotocol"},
+    "server": {"gddl_cli"},
+}
 
 
 def _modules(package: str) -> list[Path]:
     return sorted((ROOT / package).rglob("*.py"))
 
 
+def _module_name(path: Path) -> str:
+    parts = list(path.relative_to(ROOT).with_suffix("").parts)
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def _imported(path: Path) -> list[tuple[str, tuple[str, ...]]]:
+    """What ``path`` imports, anywhere in it (function bodies too), as (module, names)
+    with relative imports made absolute; `import a.b` is ("a.b", ())."""
+    name = _module_name(path)
+    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    out = []
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.Import):
+            out.extend((a.name, ()) for a in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            module = node.module
+            if node.level:
+                parts = package.split(".")
+                base = parts[: len(parts) - node.level + 1]
+                module = ".".join(base + ([node.module] if node.module else []))
+            out.append((module, tuple(a.name for a in node.names)))
+    return out
+
+
+def _imports(path: Path) -> set[str]:
+    """The top-level packages ``path`` imports."""
+    return {module.split(".")[0] for module, _ in _imported(path)}
+
+
+def _graph() -> dict[str, set[str]]:
+    """Module → the project's modules it imports. `from a import b` is an edge to the
+    module a.b when there is one, else to a (b is then a name defined in a). The parent
+    packages Python initialises on the way (a/__init__.py for `import a.b`) are not edges:
+    they are not what the importing module depends on."""
+    files = {_module_name(p): p for pkg in PACKAGES for p in _modules(pkg)}
+    graph = {}
+    for name, path in files.items():
+        edges = set()
+        for module, names in _imported(path):
+            subs = {f"{module}.{n}" for n in names} & files.keys()
+            edges |= subs
+            if module in files and (not names or len(subs) < len(names)):
+                edges.add(module)
+        graph[name] = edges - {name}
+    return graph
+
+
+def find_cycle(graph: dict[str, set[str]]) -> list[str] | None:
+    """One import cycle of ``graph`` as [a, b, ..., a], or None (iterative depth-first
+    search with three colours)."""
+    colour = dict.fromkeys(graph, 0)            # 0 unseen, 1 on the stack, 2 done
+    for start in sorted(graph):
+        if colour[start]:
+            continue
+        stack = [(start, iter(sorted(graph[start])))]
+        colour[start] = 1
+        while stack:
+            node, children = stack[-1]
+            child = next(children, None)
+            if child is None:
+                colour[node] = 2
+                stack.pop()
+            elif colour[child] == 1:
+                path = [n for n, _ in stack]
+                return path[path.index(child):] + [child]
+            elif colour[child] == 0:
+                colour[child] = 1
+                stack.append((child, iter(sorted(graph[child]))))
+    return None
+
+
+def test_find_cycle_reports_a_cycle_and_passes_a_tree():
+    assert find_cycle({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == ["a", "b", "c", "a"]
+    assert find_cycle({"a": {"b", "c"}, "b": {"c"}, "c": set()}) is None
+
+
+def test_no_import_cycle_between_modules():
+    cycle = find_cycle(_graph())
+    assert cycle is None, "import cycle: " + " -> ".join(cycle)
+
+
+def test_layers_import_downward_only():
+    offences = [f"{p.relative_to(ROOT).as_posix()} imports {', '.join(sorted(_imports(p) & banned))}"
+                for layer, banned in FORBIDDEN.items() for p in _modules(layer) if _imports(p) & banned]
+    assert offences == []
+
+
+def test_the_command_line_is_the_only_entry_point_package():
+    """`gddl` lives in gddl_cli; no layer keeps a command-line module of its own."""
+    assert [p.relative_to(ROOT).as_posix() for pkg in PACKAGES[:3] for p in _modules(pkg)
+            if p.name == "cli.py"] == []
+
+
+def _users(engine: str) -> list[str]:
+    return [p.relative_to(ROOT).as_posix() for pkg in PACKAGES for p in _modules(pkg) if engine in _imports(p)]
+
+
 def test_only_parser_imports_textx():
-    users = [p.relative_to(ROOT).as_posix() for pkg in ("gddl_lang", "server", "planner")
-             for p in _modules(pkg) if "textx" in _imports(p)]
-    assert users == ["gddl_lang/parser.py"]
+    assert _users("textx") == ["gddl_lang/parser.py"]
 
 
 def test_only_collision_imports_fcl():
-    users = [p.relative_to(ROOT).as_posix() for pkg in ("gddl_lang", "server", "planner")
-             for p in _modules(pkg) if "fcl" in _imports(p)]
-    assert users in ([], ["planner/collision.py"])
+    assert _users("fcl") in ([], ["planner/collision.py"])
 
 
 def test_only_xacro_expand_imports_xacro():
-    users = [p.relative_to(ROOT).as_posix() for pkg in ("gddl_lang", "server", "planner")
-             for p in _modules(pkg) if "xacro" in _imports(p)]
-    assert users == ["gddl_lang/xacro_expand.py"]
+    assert _users("xacro") == ["gddl_lang/xacro_expand.py"]
 
 
-def test_language_core_is_pure():
+def test_language_core_does_not_print():
     for p in _modules("gddl_lang"):
-        if p.name == "cli.py":
-            continue
-        assert not _imports(p) & {"server", "planner", "pygls", "lsprotocol", "fcl"}, p
         assert "print(" not in p.read_text(encoding="utf-8"), f"{p} prints"
-
-
-def test_planner_depends_on_the_model_only():
-    for p in _modules("planner"):
-        assert not _imports(p) & {"server", "textx", "pygls", "lsprotocol"}, p
