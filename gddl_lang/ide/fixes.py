@@ -28,7 +28,8 @@ from ..lower import AFFORDANCE, GRASP, PRIMITIVE
 from ..source import FileSyntax
 from ..span import Span
 from .edits import TextEdit
-from .completion import _tokens, resolve_text, written_form
+from .completion.cache import resolve_text, written_form
+from .completion.scanner import tokens
 
 INDENT = "  "
 
@@ -82,7 +83,7 @@ def _top_level(analysis: Analysis, decl: m.Decl) -> tuple[FileSyntax, str, m.Dec
 def _matching_brace(text: str, open_at: int, end: int) -> int | None:
     """Offset of the `}` closing the `{` at `open_at` (strings and comments skipped)."""
     depth = 0
-    for t in _tokens(text, open_at, end):
+    for t in tokens(text, open_at, end):
         if t.kind == "{":
             depth += 1
         elif t.kind == "}":
@@ -219,7 +220,7 @@ def _missing_strategy(analysis: Analysis, d: Diagnostic) -> list[Fix]:
 
 
 def _code_between(text: str, start: int, end: int) -> bool:
-    return any(t.kind != "com" for t in _tokens(text, start, end))
+    return any(t.kind != "com" for t in tokens(text, start, end))
 
 
 def _form(analysis: Analysis, qname: str, kind: str, kinds: frozenset[str], path: str, ns: str,

@@ -7,7 +7,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..analysis import Analysis
-from .completion import _cache
+from .completion.cache import analysis_cache
 from .si_text import si_text
 
 ARROW = " ⟶ "
@@ -27,7 +27,7 @@ def inlay_hints(analysis: Analysis, path: str, start: int = 0, end: int | None =
     if fs is None:
         return []
     end = len(fs.text) if end is None else end
-    cache = _cache(analysis)
+    cache = analysis_cache(analysis)
     out = []
     for q in fs.quantities:
         if q.span.end < start or q.span.start > end:

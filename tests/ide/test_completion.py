@@ -12,7 +12,7 @@ from gddl_lang.keywords import BASE_DIMENSION_NAMES, TOP_LEVEL_TYPES
 from gddl_lang.parser import GRAMMAR
 from gddl_lang.source import parse_file
 from gddl_lang.ide import completion as c
-from gddl_lang.ide.completion import complete, declaration_snippet, plain_text
+from gddl_lang.ide.completion import complete, declaration_snippet, plain_text, snippets, specimen
 
 from .conftest import example_path
 
@@ -57,26 +57,26 @@ def bottle_links(analysis) -> set[str]:
 
 # ---- the tables come from the grammar and the lowering -------------------------------------
 def test_specimen_parses_and_uses_every_member_keyword_of_the_grammar():
-    fs = parse_file(c._SPECIMEN, "specimen")
+    fs = parse_file(specimen.SPECIMEN, "specimen")
     assert not [d for d in fs.diagnostics if d.code == "syntax-error"]
     grammar = re.sub(r"/\*.*?\*/", "", GRAMMAR.read_text(encoding="utf-8"), flags=re.S)
     members = set(re.findall(r"'(\w+)'\s*':'", grammar))
-    derived = {name for names in c._tables().members.values() for name in names}
+    derived = {name for names in specimen.specimen_tables().members.values() for name in names}
     assert members - derived == set()
-    assert set(BASE_DIMENSION_NAMES) <= set(c._tables().members["Dimension"])
+    assert set(BASE_DIMENSION_NAMES) <= set(specimen.specimen_tables().members["Dimension"])
 
 
 def test_every_block_keyword_of_the_grammar_is_known():
     grammar = re.sub(r"/\*.*?\*/", "", GRAMMAR.read_text(encoding="utf-8"), flags=re.S)
     openers = set(re.findall(r"'(\w+)'\s*(?:\(\s*'by'[^)]*\)\?\s*)?'\{'", grammar))
-    t = c._tables()
+    t = specimen.specimen_tables()
     known = ({b for v in t.blocks.values() for b in v} | {x for v in t.types.values() for x in v}
              | set(TOP_LEVEL_TYPES))
     assert openers - known == set()
 
 
 def test_reference_kinds_are_those_of_the_lowering():
-    t = c._tables()
+    t = specimen.specimen_tables()
     key = lambda block, member: (block, member, None, None, False, None)   # noqa: E731
     assert t.value_refs[key("RealRegion", "link")] == lower.LINK
     assert t.value_refs[key("Object", "kinematics")] == lower.ROBOT
@@ -326,7 +326,7 @@ def _hosted(type_name: str, snippet: str) -> str:
         "torque": "w: Wrench({{f}}, [o], ForceVector(0 N, 0 N, 0 N), {})",
         "gravity": "t: ManipulationTask {{ gravity: {} }}",
     }
-    t = c._tables()
+    t = specimen.specimen_tables()
     for host in hosts:
         if type_name in t.types.get((host, "*", None, None, False, None), ()) or \
                 type_name in t.blocks.get(host, ()):
@@ -352,9 +352,9 @@ def test_declaration_snippets_parse_with_their_defaults(type_name):
     assert _syntax_errors(plain_text(snippet)) == []
 
 
-@pytest.mark.parametrize("type_name", sorted(set(c._BODIES) - set(TOP_LEVEL_TYPES)))
+@pytest.mark.parametrize("type_name", sorted(set(snippets.BODIES) - set(TOP_LEVEL_TYPES)))
 def test_nested_and_value_snippets_parse_where_they_go(type_name):
-    snippet = declaration_snippet(type_name) if type_name in c._NAMES else c._body_for(type_name, ("angle",))
+    snippet = declaration_snippet(type_name) if type_name in snippets.NAMES else snippets.body_for(type_name, ("angle",))
     assert _syntax_errors(_hosted(type_name, plain_text(snippet))) == []
 
 
