@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from gddl_lang import files, formatter
+from gddl_lang import files, format_tokens, formatter
 from gddl_lang.analysis import analyze, discover
 from gddl_cli.main import main
 from gddl_lang.formatter import INDENT, format_text
@@ -117,13 +117,13 @@ _EXTRAS = [" ", "\n", "\n\n\n", "\t  ", " /* c */ ", "// c\n", "/* a\n     b */"
 def _respace(text: str, choose) -> str:
     """The text with the whitespace before each token replaced by choose(old_ws, prev, tok)."""
     out, pos, prev = [], 0, None
-    for tok in formatter.tokenize(text):
-        ws = formatter._WS.match(text, pos).group()
+    for tok in format_tokens.tokenize(text):
+        ws = format_tokens._WS.match(text, pos).group()
         pos += len(ws)
         if tok.kind == "frame":
-            end = formatter._FRAME.match(text, pos).end()
-        elif tok.kind in formatter.COMMENTS:
-            rx = formatter._LINE_COMMENT if tok.kind == "line" else formatter._BLOCK_COMMENT
+            end = format_tokens._FRAME.match(text, pos).end()
+        elif tok.kind in format_tokens.COMMENTS:
+            rx = format_tokens._LINE_COMMENT if tok.kind == "line" else format_tokens._BLOCK_COMMENT
             end = rx.match(text, pos).end()
         else:
             end = pos + len(tok.text)
@@ -385,8 +385,8 @@ def test_block_keyword_sets_follow_the_grammar():
         body = re.search(rf"^{rule}:(.*?);", grammar, re.M | re.S).group(1)
         required |= set(re.findall(r"'(\w+)'", body))
     required.add("GraspTaxonomy")                            # `'GraspTaxonomy' ('by' STRING)? '{'`
-    assert required == formatter.BLOCK_KEYWORDS
-    assert optional == formatter.OPTIONAL_BLOCK_KEYWORDS
+    assert required == format_tokens.BLOCK_KEYWORDS
+    assert optional == format_tokens.OPTIONAL_BLOCK_KEYWORDS
 
 
 def test_a_long_file_formats_quickly():
