@@ -3,160 +3,27 @@
 textX objects are duck-typed here (class name, attributes, `_tx_position`), so this module
 does not import textX. Missing and repeated members become diagnostics; every reference
 and quantity met is also recorded, with the scope it was written in, for the binder.
+
+Three modules, one class chain: `lower_base` (positions, member access, leaves, the kinds
+of names), `lower_elements` (units, geometry, object, task) and here the top level, the
+hand and the composition.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
-from . import literals
 from . import model as m
-from .diagnostics import Diagnostic
+from .lower_base import (
+    FRAME, GRASP, HAND_PART, JOINT, LINK, MANIPULATOR, MATERIAL, OBJECT,
+    POSE, PRIMITIVE, PROTOTYPE, ROBOT, SAMPLER, TASK, TAXONOMY, VFINGER,
+    Lowered, RefUse, article, clean_name)
+from .lower_elements import ElementLowerer
 from .span import LineIndex, Span
 
-K = frozenset
-ROBOT, LINK, JOINT = K({"robot"}), K({"link"}), K({"joint"})
-FRAME, ORIENT, POINT, BODY, POSE = (K({"frame"}), K({"orientation_frame"}), K({"point"}),
-                                    K({"body"}), K({"pose"}))
-AFFORDANCE, REGION, OBJECT, MATERIAL = (K({"affordance"}), K({"region"}), K({"object"}),
-                                        K({"material"}))
-MOTION, WRENCH, TASK, PRIMITIVE = K({"motion"}), K({"wrench"}), K({"task"}), K({"primitive_task"})
-VFINGER, TAXONOMY, GRASP, MANIPULATOR = (K({"virtual_finger"}), K({"taxonomy"}), K({"grasp"}),
-                                         K({"manipulator"}))
-HAND_PART, SAMPLER, PROTOTYPE, DIMENSION, UNIT = (K({"hand_part"}), K({"sampler"}),
-                                                  K({"prototype"}), K({"dimension"}), K({"unit"}))
-
-VECTOR_DIMENSIONS = {"PositionVector": ("length",), "ForceVector": ("force",),
-                     "TorqueVector": ("torque",), "AccelerationVector": ("acceleration",),
-                     "RollPitchYawAngle": ("angle",)}
-LINEAR_AXES = ("xt", "yt", "zt")
+__all__ = ["Lowered", "Lowerer", "RefUse", "clean_name", "lower"]
 
 
-@dataclass(frozen=True)
-class RefUse:
-    """A reference with where it was written: the package namespace ('' = default) and
-    the qualified name of the enclosing top-level declaration (for local names)."""
-
-    ref: m.Ref
-    namespace: str
-    scope: str | None
-
-
-@dataclass
-class Lowered:
-    """What lowering one parsed text yields (mutable while it is built)."""
-
-    imports: list[m.Import] = field(default_factory=list)
-    decls: list[tuple[str, m.Decl]] = field(default_factory=list)   # (namespace, decl)
-    refs: list[RefUse] = field(default_factory=list)
-    quantities: list[m.Quantity] = field(default_factory=list)
-    diagnostics: list[Diagnostic] = field(default_factory=list)
-    skipped: list[str] = field(default_factory=list)     # names of declarations lost to syntax errors
-
-
-def clean_name(raw: str) -> str:
-    """`{ a }` -> `{a}`; other names unchanged."""
-    if raw[:1] in "{[":
-        return raw[0] + raw[1:-1].strip() + raw[-1]
-    return raw
-
-
-class Lowerer:
-    def __init__(self, path: str, index: LineIndex, base: int, out: Lowered) -> None:
-        self.path, self.index, self.base, self.out = path, index, base, out
-        self.namespace = ""
-        self.scope: str | None = None
-
-    # ---- positions and diagnostics -------------------------------------------------
-    def span(self, obj) -> Span:
-        start = self.base + obj._tx_position
-        return self.index.span(self.path, start, self.base + obj._tx_position_end)
-
-    def name_span(self, obj, raw: str) -> Span:
-        start = self.base + obj._tx_position
-        return self.index.span(self.path, start, start + len(raw))
-
-    def error(self, code: str, message: str, span: Span) -> None:
-        self.out.diagnostics.append(Diagnostic(code, message, span))
-
-    def number(self, text: str, span: Span) -> float:
-        """A NUM literal's value; an infinite or underflowing one is an invalid-value."""
-        value, problem = literals.number(text)
-        if problem:
-            self.error("invalid-value", problem, span)
-        return value
-
-    def one(self, obj, attr: str, owner: str, span: Span, required: bool = False):
-        """The single value of member `attr`: reports repeats and (if required) absence."""
-        value = getattr(obj, attr, None)
-        if isinstance(value, list):
-            if len(value) > 1:
-                where = self.span(value[1]) if hasattr(value[1], "_tx_position") else span
-                self.error("duplicate-field", f"{owner} gives '{_member(attr)}' more than once", where)
-            value = value[0] if value else None
-        if value == "":
-            value = None
-        if value is None and required:
-            self.error("missing-field", f"{owner} has no '{_member(attr)}'", span)
-        return value
-
-    def many(self, obj, attr: str) -> list:
-        value = getattr(obj, attr, None)
-        return value if isinstance(value, list) else ([] if value in (None, "") else [value])
-
-    # ---- leaves ----------------------------------------------------------------------
-    def ref(self, obj, expect: frozenset[str]) -> m.Ref | None:
-        if obj is None:
-            return None
-        ref = m.Ref(span=self.span(obj), text=clean_name(obj.name), expect=expect)
-        self.out.refs.append(RefUse(ref, self.namespace, self.scope))
-        return ref
-
-    def refs(self, objs, expect: frozenset[str]) -> tuple[m.Ref, ...]:
-        return tuple(self.ref(o, expect) for o in objs)
-
-    def quantity(self, obj, expect: tuple[str, ...] = ()) -> m.Quantity | None:
-        if obj is None:
-            return None
-        factors = tuple(
-            m.UnitFactor(span=self.span(f), power=int(f.power) if f.power not in (None, "") else 1,
-                         symbol=self._unit_ref(f))
-            for f in obj.factors)
-        q = m.Quantity(span=self.span(obj), value=self.number(obj.value, self.span(obj)), factors=factors,
-                       expect=expect)
-        self.out.quantities.append(q)
-        return q
-
-    def _unit_ref(self, factor) -> m.Ref:
-        start = self.base + factor._tx_position
-        span = self.index.span(self.path, start, start + len(factor.symbol))
-        ref = m.Ref(span=span, text=factor.symbol, expect=UNIT)
-        self.out.refs.append(RefUse(ref, self.namespace, self.scope))
-        return ref
-
-    def vector(self, obj, count: tuple[int, ...] = (3,), expect: tuple[str, ...] | None = None):
-        if obj is None:
-            return None
-        kind = type(obj).__name__
-        dims = expect or VECTOR_DIMENSIONS.get(kind, ())
-        values = tuple(self.quantity(q, dims) for q in obj.values)
-        if len(values) not in count:
-            want = " or ".join(str(c) for c in count)
-            self.error("invalid-value", f"{kind} takes {want} components, not {len(values)}",
-                       self.span(obj))
-        return m.Vector(span=self.span(obj), kind=kind, values=values)
-
-    def attached(self, obj) -> m.Attached:
-        return m.Attached(span=self.span(obj), frame=self.ref(obj.frame, FRAME),
-                          body=self.ref(obj.body, BODY))
-
-    def shape(self, obj) -> m.Shape | None:
-        if obj is None:
-            return None
-        kind = type(obj).__name__
-        names = {"Cone": ("radius", "length"), "Cylinder": ("radius", "length"),
-                 "Box": ("x", "y", "z"), "Sphere": ("radius",)}[kind]
-        dims = tuple(self.quantity(getattr(obj, n), ("length",)) for n in names)
-        return m.Shape(span=self.span(obj), kind=kind, dims=dims)
+class Lowerer(ElementLowerer):
+    """Lowers one parsed text: the top level here, with the hand and the composition
+    (thesis 5.5, 5.6); units, geometry, object and task in `ElementLowerer`."""
 
     # ---- top level -------------------------------------------------------------------
     def model(self, tx_model) -> None:
@@ -210,7 +77,7 @@ class Lowerer:
         common = dict(name=name, qname=qname, span=self.span(item),
                       name_span=self.name_span(item, item.name))
         builder = getattr(self, "b_" + cls.removesuffix("Body"))
-        decl = builder(body, common, f"{_article(cls)} '{name}'")
+        decl = builder(body, common, f"{article(cls)} '{name}'")
         self.out.decls.append((self.namespace, decl))
         self.scope = None
 
@@ -218,195 +85,6 @@ class Lowerer:
         name = item.name
         return dict(name=name, qname=f"{parent_qname}.{name}", span=self.span(item),
                     name_span=self.name_span(item, name))
-
-    # ---- units -----------------------------------------------------------------------
-    def b_Dimension(self, b, c, owner):
-        seen: dict[str, int] = {}
-        for e in b.exponents:
-            if e.base in seen:
-                self.error("duplicate-field", f"{owner} gives '{e.base}' more than once", self.span(e))
-            seen[e.base] = seen.get(e.base, 0) + int(e.power)
-        return m.DimensionDecl(**c, exponents=tuple(seen.items()))
-
-    def b_Unit(self, b, c, owner):
-        return m.UnitDecl(**c, unit_name=self.one(b, "unit_name", owner, c["name_span"]),
-                          doc=self.one(b, "documentation", owner, c["name_span"]),
-                          dimension=self.ref(self.one(b, "dimension", owner, c["name_span"], True), DIMENSION))
-
-    def b_ScaledUnit(self, b, c, owner):
-        scale = self.one(b, "scale", owner, c["name_span"], True)
-        return m.ScaledUnitDecl(**c, unit_name=self.one(b, "unit_name", owner, c["name_span"]),
-                                doc=self.one(b, "documentation", owner, c["name_span"]),
-                                base=self.ref(self.one(b, "base", owner, c["name_span"], True), UNIT),
-                                scale=self._scale(scale, c["name_span"]))
-
-    def _scale(self, text: str | None, span: Span) -> float | None:
-        """A ScaledUnit's scale: a finite number above 0 (a scale of 0 or -3 is no unit)."""
-        if text is None:
-            return None
-        value, problem = literals.number(text)
-        if problem is None and value <= 0:
-            problem = f"a ScaledUnit's scale must be above 0, got {text}"
-        if problem:
-            self.error("invalid-value", problem, span)
-            return None
-        return value
-
-    # ---- geometry --------------------------------------------------------------------
-    def b_Point(self, b, c, owner):
-        return m.PointDecl(**c)
-
-    def b_OrientationFrame(self, b, c, owner):
-        return m.OrientationFrameDecl(**c)
-
-    def b_Body(self, b, c, owner):
-        return m.BodyDecl(**c)
-
-    def b_Frame(self, b, c, owner):
-        return m.FrameDecl(**c, point=self.ref(b.point, POINT), orientation=self.ref(b.orientation, ORIENT))
-
-    def b_Pose(self, b, c, owner):
-        if type(b.orientation).__name__ == "Quaternion":
-            q = b.orientation
-            orientation = m.QuaternionValue(span=self.span(q), values=tuple(self.number(v, self.span(q)) for v in q.values))
-            if len(q.values) != 4:
-                self.error("invalid-value", f"Quaternion takes 4 numbers (w, x, y, z), not {len(q.values)}",
-                           self.span(q))
-        else:
-            orientation = self.vector(b.orientation)
-        return m.PoseDecl(**c, target=self.attached(b.target), reference=self.attached(b.reference),
-                          coordinates=self.ref(b.coordinates, ORIENT), position=self.vector(b.position),
-                          orientation=orientation)
-
-    def _wrench(self, b, c, kind):
-        return m.WrenchDecl(**c, wrench_kind=kind, target=self.attached(b.target),
-                            coordinates=self.ref(b.coordinates, ORIENT),
-                            force=self.vector(getattr(b, "force", None)),
-                            torque=self.vector(getattr(b, "torque", None)))
-
-    def b_Force(self, b, c, owner):
-        return self._wrench(b, c, "Force")
-
-    def b_Torque(self, b, c, owner):
-        return self._wrench(b, c, "Torque")
-
-    def b_Wrench(self, b, c, owner):
-        return self._wrench(b, c, "Wrench")
-
-    # ---- object ----------------------------------------------------------------------
-    def b_Affordance(self, b, c, owner):
-        return m.AffordanceDecl(**c, doc=b.description or None)
-
-    def b_Material(self, b, c, owner):
-        return m.MaterialDecl(**c, doc=b.description or None)
-
-    def b_Friction(self, b, c, owner):
-        coefficient = self.one(b, "coefficient", owner, c["name_span"], True)
-        materials = self.refs(self.many(b, "materials"), MATERIAL)
-        if len(materials) != 2:
-            self.error("invalid-value", f"{owner} names {len(materials)} materials; a friction "
-                       "coefficient is for a pair of materials", c["name_span"])
-        if coefficient is not None and float(coefficient) < 0:
-            self.error("invalid-value", f"{owner} has friction coefficient {coefficient}; it must "
-                       "not be negative (0 is a frictionless contact)", c["name_span"])
-        return m.FrictionDecl(**c, materials=materials,
-                              coefficient=float(coefficient) if coefficient is not None else None)
-
-    def _region(self, b, c, owner, kind):
-        ns = c["name_span"]
-        return m.RegionDecl(
-            **c, region_kind=kind,
-            origin=self.ref(self.one(b, "origin", owner, ns, True), FRAME),
-            link=self.ref(self.one(b, "link", owner, ns, kind != "VirtualLink"), LINK),
-            body=self.ref(self.one(b, "body", owner, ns), BODY),
-            shape=self.shape(self.one(b, "shape", owner, ns, kind != "RealRegion")),
-            material=self.ref(self.one(b, "material", owner, ns), MATERIAL))
-
-    def b_RealRegion(self, b, c, owner):
-        return self._region(b, c, owner, "RealRegion")
-
-    def b_MarkerRegion(self, b, c, owner):
-        return self._region(b, c, owner, "MarkerRegion")
-
-    def b_VirtualLink(self, b, c, owner):
-        return self._region(b, c, owner, "VirtualLink")
-
-    def b_Object(self, b, c, owner):
-        ns = c["name_span"]
-        return m.ObjectDecl(
-            **c, doc=self.one(b, "description", owner, ns),
-            kinematics=self.ref(self.one(b, "kinematics", owner, ns, True), ROBOT),
-            affordances=self.refs(self.many(b, "affordances"), AFFORDANCE),
-            regions=self.refs(self.many(b, "regions"), REGION),
-            frames=self.refs(self.many(b, "frames"), FRAME),
-            transformations=self.refs(self.many(b, "transformations"), POSE),
-            material=self.ref(self.one(b, "material", owner, ns), MATERIAL))
-
-    # ---- task ------------------------------------------------------------------------
-    def b_MotionSpec(self, b, c, owner):
-        axes, seen = [], set()
-        for a in b.axes:
-            if a.axis in seen:
-                self.error("duplicate-field", f"{owner} specifies axis '{a.axis}' more than once", self.span(a))
-            seen.add(a.axis)
-            linear = a.axis in LINEAR_AXES
-            dims = {("velocity", True): ("velocity",), ("velocity", False): ("angular_velocity",),
-                    ("force", True): ("force",), ("force", False): ("torque",)}[(a.mode, linear)]
-            axes.append(m.AxisSpec(span=self.span(a), axis=a.axis, mode=a.mode,
-                                   value=self.quantity(a.value, dims)))
-        return m.MotionSpecDecl(**c, axes=tuple(axes))
-
-    def b_ManipulationTask(self, b, c, owner):
-        ns = c["name_span"]
-        tasks = []
-        decomposition = self.one(b, "decomposition", owner, ns, True)
-        for t in decomposition.tasks if decomposition is not None else []:
-            tasks.append(self.primitive(t, c["qname"]))
-        return m.ManipulationTaskDecl(
-            **c, doc=self.one(b, "description", owner, ns),
-            affordances=self.refs(self.many(b, "affordances"), AFFORDANCE),
-            gravity=self.vector(self.one(b, "gravity", owner, ns)), tasks=tuple(tasks))
-
-    def primitive(self, t, parent: str) -> m.PrimitiveTaskDecl:
-        c = self.nested(t, parent)
-        b = t.body
-        kind = type(b).__name__.removesuffix("Body")
-        owner, ns = f"{kind} '{t.name}'", c["name_span"]
-        evaluation = self.many(b, "evaluation")
-        if len(evaluation) > 1:
-            self.error("duplicate-field", f"{owner} has more than one Evaluation block", self.span(evaluation[1]))
-        criteria = self.criteria_of(evaluation)
-        if not evaluation:
-            self.error("missing-field", f"{owner} has no Evaluation: every primitive task is "
-                       "evaluated by at least one criterion", ns)
-        fields = dict(task_kind=kind, criteria=criteria, doc=self.one(b, "description", owner, ns))
-        if kind in ("DirectManipulationTask", "ToolUseTask"):
-            fields.update(task_frame=self.ref(self.one(b, "task_frame", owner, ns, True), FRAME),
-                          motions=self.refs(self.many(b, "motions"), MOTION),
-                          wrenches=self.refs(self.many(b, "wrenches"), WRENCH))
-            if kind == "DirectManipulationTask":
-                fields["task_type"] = self.one(b, "type", owner, ns, True)
-            else:
-                fields["tool_frame"] = self.ref(self.one(b, "tool_frame", owner, ns), FRAME)
-        elif kind == "JointActivationTask":
-            fields.update(direction=self.one(b, "direction", owner, ns, True),
-                          joint=self.ref(self.one(b, "joint", owner, ns, True), JOINT),
-                          force=self.quantity(self.one(b, "force", owner, ns), ("force", "torque")))
-        else:
-            fields.update(link=self.ref(self.one(b, "link", owner, ns, True), LINK),
-                          force=self.quantity(self.one(b, "force", owner, ns), ("force",)))
-        return m.PrimitiveTaskDecl(**c, **fields)
-
-    def criteria_of(self, evaluations) -> tuple[m.Criterion, ...]:
-        out = []
-        for e in evaluations:
-            for crit in e.criteria:
-                threshold = getattr(crit, "threshold", None)
-                usages = tuple(m.Usage(span=self.span(u), region=self.ref(u.region, REGION), usage=u.usage)
-                               for u in getattr(crit, "usages", []))
-                out.append(m.Criterion(span=self.span(crit), kind=crit.kw, usages=usages,
-                                       threshold=float(threshold) if threshold not in (None, "") else None))
-        return tuple(out)
 
     # ---- hand ------------------------------------------------------------------------
     def b_VirtualFinger(self, b, c, owner):
@@ -576,22 +254,6 @@ class Lowerer:
             **c, doc=self.one(b, "description", owner, ns),
             manipulator=self.ref(self.one(b, "manipulator", owner, ns, True), MANIPULATOR),
             prototype=self.ref(self.one(b, "prototype", owner, ns, True), PROTOTYPE))
-
-
-_MEMBER_NAMES = {"unit_name": "name", "affordances": "offered_affordances", "motions": "motion",
-                 "taxonomy": "grasp_taxonomy", "grasp_id": "id", "position": "position_sampler",
-                 "annotation": "KinematicAnnotation", "subconfigurations": "SubConfigurations",
-                 "decomposition": "Decomposition", "templates": "GraspTemplates",
-                 "strategies": "Strategies", "approach": "Approach", "values": "Values",
-                 "finger_map": "VirtualFingerMap", "task_type": "type", "type": "type"}
-
-
-def _member(attr: str) -> str:
-    return _MEMBER_NAMES.get(attr, attr)
-
-
-def _article(cls: str) -> str:
-    return cls.removesuffix("Body")
 
 
 def lower(tx_model, path: str, index: LineIndex, base: int, out: Lowered, namespace: str = "") -> None:

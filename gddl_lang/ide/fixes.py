@@ -24,7 +24,7 @@ from .. import model as m
 from ..analysis import Analysis
 from ..binder import STDLIB_NAMESPACE, FileScope, file_scope
 from ..diagnostics import Diagnostic
-from ..lower import AFFORDANCE, GRASP, PRIMITIVE
+from ..lower_base import AFFORDANCE, GRASP, PRIMITIVE
 from ..source import FileSyntax
 from ..span import Span
 from .edits import TextEdit

@@ -7,7 +7,7 @@ import time
 
 import pytest
 
-from gddl_lang import lower
+from gddl_lang import lower_base as lower
 from gddl_lang.keywords import BASE_DIMENSION_NAMES, TOP_LEVEL_TYPES
 from gddl_lang.parser import GRAMMAR
 from gddl_lang.source import parse_file
