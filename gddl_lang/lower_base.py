@@ -59,6 +59,9 @@ def clean_name(raw: str) -> str:
 
 
 class LowererBase:
+    """State of one text's lowering (file, line index, offset of the chunk, output, the
+    package and top-level declaration being lowered) and the helpers every builder uses."""
+
     def __init__(self, path: str, index: LineIndex, base: int, out: Lowered) -> None:
         self.path, self.index, self.base, self.out = path, index, base, out
         self.namespace = ""

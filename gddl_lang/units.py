@@ -44,7 +44,7 @@ def dim(**exponents: int) -> Dim:
 
 
 DIMENSIONLESS: Dim = dim()
-# Dimension classes that positions in the grammar expect (lower.py names them).
+# Dimension classes that positions in the grammar expect (the lowering names them).
 DIMENSION_CLASSES: dict[str, Dim] = {
     "length": dim(Length=1),
     "mass": dim(Mass=1),

@@ -132,3 +132,16 @@ def test_only_xacro_expand_imports_xacro():
 def test_language_core_does_not_print():
     for p in _modules("gddl_lang"):
         assert "print(" not in p.read_text(encoding="utf-8"), f"{p} prints"
+
+
+MAX_LINES = 500
+# Planner modules still over the limit until the planner is laid out by pipeline stage
+# (docs/architecture.md); remove an entry when its module is split.
+OVER_THE_LIMIT_FOR_NOW = {"planner/problem.py", "planner/simulate.py"}
+
+
+def test_modules_fit_a_screen_or_two():
+    long = [f"{p.relative_to(ROOT).as_posix()} ({n} lines)" for pkg in PACKAGES for p in _modules(pkg)
+            if (n := len(p.read_text(encoding="utf-8").splitlines())) > MAX_LINES
+            and p.relative_to(ROOT).as_posix() not in OVER_THE_LIMIT_FOR_NOW]
+    assert long == [], f"modules over {MAX_LINES} lines"

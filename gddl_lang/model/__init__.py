@@ -1,7 +1,7 @@
 """The semantic model: frozen dataclasses per GDDL domain, each with its source span.
 
 References (`Ref`) and quantities (`Quantity`) are nodes of the tree; what a reference
-resolves to and a quantity's SI value live in the `Analysis` (see analysis.py), so the
+resolves to and a quantity's SI value live in the `Analysis` (see analysis_result.py), so the
 trees stay immutable and can be cached per file.
 """
 from .base import Decl, Node, Ref, Quantity, UnitFactor, Import

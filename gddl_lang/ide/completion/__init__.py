@@ -10,7 +10,7 @@ whether it is at the start of a top-level line (declaration snippets).
 What each position accepts is not a second hand-written table: `specimen.SPECIMEN` is a
 GDDL text with every member of every element, lowered by the real lowering once; the
 same scanner walks it and records, per context key, the kinds of the references
-(Ref.expect, from lower.py), the dimensions of the quantities (Quantity.expect), the
+(Ref.expect, from the lowering), the dimensions of the quantities (Quantity.expect), the
 member keywords, blocks, enum words and nested types met there. A test checks that the
 specimen uses every member keyword of gddl.tx.
 
