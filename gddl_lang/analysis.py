@@ -15,18 +15,18 @@ from typing import Mapping, Sequence
 
 from .analysis_result import Analysis, unit_evaluator, with_diagnostics
 from .diagnostics import Diagnostic
-from .guard import guarded, internal_error
+from .guard import internal_error
 from .paths import MAX_SOURCE_BYTES, PathPolicy, Refused, read_text
 from .source import FileSyntax, parse_file
 from .span import Span
-from .standard_library import STDLIB_PATH, standard_quantity, stdlib, stdlib_units
+from .standard_library import STDLIB_PATH, standard_quantity
 from .workspace import Workspace
 from .workspace_files import workspace_files
 
-# Analysis, with_diagnostics, guarded, internal_error and the standard library's names are
-# re-exported: callers import them from here, the entry point of the language layer.
-__all__ = ["Analysis", "STDLIB_PATH", "analyze", "discover", "guarded", "internal_error", "parse_sources",
-           "read_source", "standard_quantity", "stdlib", "stdlib_units", "unit_evaluator", "with_diagnostics"]
+# Analysis, STDLIB_PATH, standard_quantity, unit_evaluator and with_diagnostics are
+# re-exported: the other layers import the language's entry points from here.
+__all__ = ["Analysis", "STDLIB_PATH", "analyze", "discover", "parse_sources", "read_source",
+           "standard_quantity", "unit_evaluator", "with_diagnostics"]
 
 
 def discover(roots: Sequence[str | os.PathLike], policy: PathPolicy | None = None) -> list[str]:
