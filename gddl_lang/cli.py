@@ -94,6 +94,11 @@ def _extensions():
         out.append(register_plan)
     except ImportError:
         pass
+    try:
+        from gddl_cli.batch import add_parser as register_batch
+        out.append(register_batch)
+    except ImportError:
+        pass
     return out
 
 

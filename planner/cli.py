@@ -1,5 +1,6 @@
-"""`gddl plan PATH... --spec NAME [--samples N] [--seed S] [--workers K] [--out result.json]
-[--render grasp.png]`: plan grasps for a GraspSpecification and print them ranked.
+"""`gddl plan PATH... --spec NAME [--samples N] [--seed S] [--workers K | --scheduler ADDRESS]
+[--out result.json] [--render grasp.png] [--quiet]`: plan grasps for a GraspSpecification
+and print them ranked (progress on stderr, gddl_cli.progress).
 
 Exit codes: 0 when some grasp passes every criterion, 1 when none does, 2 when the
 specification has errors (printed as diagnostics), cannot be planned, or the command
@@ -17,6 +18,8 @@ from gddl_lang.analysis import analyze
 from gddl_lang.cli import add_package_path_argument, format_text, package_path
 from gddl_lang.files import output_problem
 
+from gddl_cli.progress import progress_reporter
+from planner.batch.cluster import ClusterError
 from planner.plan import PlanError, plan
 from planner.problem import Problem, ProblemError, build_problem, find_specification
 from planner.result import GraspResult, PlanResult, write_json
@@ -37,6 +40,9 @@ def register(subparsers) -> None:
     p.add_argument("--samples", type=_positive, default=100, help="approach poses to sample (default 100)")
     p.add_argument("--seed", type=int, default=0, help="sampler seed (default 0)")
     p.add_argument("--workers", type=_positive, default=1, help="worker processes (default 1)")
+    p.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+                   help="plan on this running Dask cluster instead of local processes")
+    p.add_argument("--quiet", action="store_true", help="no progress on stderr")
     p.add_argument("--out", help="write the ranked grasps as JSON (schema gddl-plan/1)")
     p.add_argument("--render", help="draw the best grasp to this PNG file")
     add_settings_arguments(p)
@@ -118,6 +124,9 @@ def _plan(args) -> int:
     if missing:
         print(f"gddl plan: no such file or folder: {', '.join(missing)}", file=sys.stderr)
         return 2
+    if args.scheduler and args.workers != 1:
+        print("gddl plan: give --workers or --scheduler, not both", file=sys.stderr)
+        return 2
     problem = _check_outputs(args)             # say so before planning
     if problem:
         print(f"gddl plan: {problem}", file=sys.stderr)
@@ -136,10 +145,17 @@ def _plan(args) -> int:
     if isinstance(built, ProblemError):
         return _report_error(built)
     try:
-        result = plan(analysis, args.spec, samples=args.samples, seed=args.seed, workers=args.workers,
-                      problem=built, settings=settings)
+        with progress_reporter(f"gddl plan {built.specification}", quiet=args.quiet) as shown:
+            if args.scheduler:
+                result = _plan_on_cluster(args, built, settings, shown.update)
+            else:
+                result = plan(analysis, args.spec, samples=args.samples, seed=args.seed, workers=args.workers,
+                              problem=built, settings=settings, progress=shown.update)
     except PlanError as error:
         return _report_error(error.error)
+    except ClusterError as error:
+        print(f"gddl plan: {error}", file=sys.stderr)
+        return 2
     verdict = 0 if any(g.passed for g in result.grasps) else 1
     written = []
     writers = [(args.out, "wrote", lambda: write_json(args.out, result))]
@@ -162,6 +178,14 @@ def _plan(args) -> int:
         print(line)
     sys.stdout.flush()
     return verdict
+
+
+def _plan_on_cluster(args, problem: Problem, settings: Settings, progress) -> PlanResult:
+    """The plan on the Dask cluster at ``--scheduler`` (planner.batch); ClusterError."""
+    from planner.batch.cluster import open_cluster
+    from planner.batch.runner import plan_one
+    with open_cluster(args.scheduler) as engine:
+        return plan_one(engine, problem, args.samples, args.seed, settings, progress)
 
 
 def _report_error(error: ProblemError) -> int:

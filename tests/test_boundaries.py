@@ -40,6 +40,12 @@ def test_only_xacro_expand_imports_xacro():
     assert users == ["gddl_lang/xacro_expand.py"]
 
 
+def test_only_batch_cluster_imports_dask():
+    users = [p.relative_to(ROOT).as_posix() for pkg in ("gddl_lang", "server", "planner", "gddl_cli")
+             for p in _modules(pkg) if _imports(p) & {"dask", "distributed"}]
+    assert users == ["planner/batch/cluster.py"]
+
+
 def test_language_core_is_pure():
     for p in _modules("gddl_lang"):
         if p.name == "cli.py":

@@ -1,0 +1,136 @@
+"""The project's only use of Dask: a cluster to run chunk tasks on, and their results.
+
+``open_cluster(None, workers)`` starts an embedded ``LocalCluster`` of ``workers``
+worker processes (one thread each) on 127.0.0.1 with no dashboard; ``open_cluster(
+"tcp://HOST:PORT")`` connects to a running scheduler (``dask scheduler`` /
+``dask worker``, or any deployment).  Every wait is bounded: connecting
+(``CONNECT_TIMEOUT``), waiting for a first worker, and a cluster left without workers
+(``STALL_TIMEOUT``) raise ``ClusterError`` with a one-line message.  A worker that dies
+while it runs a task costs only that task: the scheduler runs it again on another
+worker (Dask's ``allowed-failures``, 3 by default, bounds how often).
+"""
+from __future__ import annotations
+
+import contextlib
+import logging
+import time
+from typing import Any, Callable, Iterable, Iterator
+
+CONNECT_TIMEOUT = 20.0      # s to reach a scheduler or start the local cluster
+STALL_TIMEOUT = 120.0       # s a cluster may have no worker while tasks wait
+_POLL = 0.5                 # s between looks at the cluster while nothing completes
+
+
+class ClusterError(Exception):
+    """The cluster cannot be used (one-line message)."""
+
+
+class Cluster:
+    """A connected Dask client: where chunk tasks run (``submit``, ``completed``)."""
+
+    def __init__(self, client, address: str, local: bool, timeout: float = CONNECT_TIMEOUT) -> None:
+        self._client = client
+        self.address = address
+        self.local = local
+        self.timeout = timeout
+
+    @property
+    def workers(self) -> int:
+        """Workers connected now."""
+        try:
+            return len(self._client.scheduler_info(n_workers=-1).get("workers", {}))
+        except TypeError:                 # older distributed: no n_workers argument
+            return len(self._client.scheduler_info().get("workers", {}))
+        except OSError as err:
+            raise ClusterError(f"lost the Dask scheduler at {self.address}: {err}") from None
+
+    def submit(self, fn: Callable, *args: Any):
+        """Run ``fn(*args)`` on some worker; a handle for ``completed``."""
+        return self._client.submit(fn, *args, pure=False)
+
+    def completed(self, handles: Iterable, stall: float = STALL_TIMEOUT) -> Iterator[Any]:
+        """The results of ``handles`` as they complete (any order).  A task that raised
+        or killed too many workers, or a cluster without workers for ``stall`` seconds,
+        raises ClusterError; the other tasks are cancelled then."""
+        from distributed import wait
+        pending = set(handles)
+        alone_since: float | None = None
+        try:
+            while pending:
+                try:
+                    done, pending = wait(pending, timeout=_POLL, return_when="FIRST_COMPLETED")
+                except TimeoutError:            # nothing completed within _POLL
+                    done = set()
+                if not done:
+                    if self.workers:
+                        alone_since = None
+                    elif alone_since is None:
+                        alone_since = time.monotonic()
+                    elif time.monotonic() - alone_since > stall:
+                        raise ClusterError(f"the Dask cluster at {self.address} has had no worker for "
+                                           f"{stall:.0f} s")
+                    continue
+                for handle in done:
+                    yield self._result(handle)
+        except BaseException:
+            self._client.cancel(list(pending))
+            raise
+
+    def _result(self, handle) -> Any:
+        if handle.status == "error":
+            err = handle.exception()
+            if type(err).__name__ == "KilledWorker":
+                raise ClusterError(f"a task was running on every worker that died ({err})")
+            raise ClusterError(f"a task failed on a worker: {type(err).__name__}: {err}")
+        if handle.status == "cancelled":
+            raise ClusterError("a task was cancelled by the Dask scheduler")
+        return handle.result()
+
+    def wait_for_workers(self, timeout: float = CONNECT_TIMEOUT) -> int:
+        """Wait (bounded) until a worker is there; the number of workers."""
+        deadline = time.monotonic() + timeout
+        while True:
+            n = self.workers
+            if n:
+                return n
+            if time.monotonic() > deadline:
+                raise ClusterError(f"the Dask scheduler at {self.address} has no worker "
+                                   f"(waited {timeout:.0f} s)")
+            time.sleep(0.2)
+
+
+@contextlib.contextmanager
+def open_cluster(scheduler: str | None, workers: int = 2, timeout: float = CONNECT_TIMEOUT) -> Iterator[Cluster]:
+    """A cluster for the duration of the block (module docstring); ClusterError when it
+    cannot be had."""
+    logging.getLogger("distributed").setLevel(logging.CRITICAL)   # our messages, not its
+    try:
+        from distributed import Client, LocalCluster
+    except ImportError as err:                                    # pragma: no cover - a dependency
+        raise ClusterError(f"Dask is not installed ({err}); pip install 'dask[distributed]'") from None
+    local = None
+    try:
+        if scheduler is None:
+            local = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
+                                 dashboard_address=None, silence_logs=logging.CRITICAL)
+            client = Client(local, timeout=timeout)
+        else:
+            client = Client(scheduler, timeout=timeout)
+    except (OSError, TimeoutError, ValueError, TypeError) as err:
+        if local is not None:
+            local.close()
+        where = "start a local Dask cluster" if scheduler is None else f"reach the Dask scheduler at {scheduler}"
+        raise ClusterError(f"cannot {where}: {_first_line(err)}") from None
+    try:
+        yield Cluster(client, client.scheduler.address if scheduler is None else scheduler, scheduler is None, timeout)
+    finally:
+        with contextlib.suppress(Exception):
+            client.close(timeout=5)
+        if local is not None:
+            with contextlib.suppress(Exception):
+                local.close(timeout=10)
+
+
+def _first_line(err: BaseException) -> str:
+    text = str(err).strip() or type(err).__name__
+    return text.splitlines()[0]

@@ -1,0 +1,143 @@
+"""The batch's ``index.json`` (schema ``gddl-batch/1``, docs/planner.md "Planning at
+scale"): one entry per specification, planned or refused, written atomically after
+every specification so that an interrupted batch loses nothing it finished."""
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+from gddl_lang.diagnostics import Diagnostic
+from gddl_lang.files import write_atomic
+
+from planner.result import PlanResult, read_json
+
+SCHEMA = "gddl-batch/1"
+INDEX = "index.json"
+
+
+@dataclass(frozen=True)
+class Entry:
+    """One specification of a batch.
+
+    status: ``planned`` (its result is ``file``) or ``refused`` (``reason`` and
+    ``diagnostics`` say why).  inputs: the hash of its inputs (planner.batch.inputs).
+    passing: grasps that pass every criterion, of ``candidates``.  best_epsilon: the
+    largest epsilon quality (ForceClosure/EpsilonQuality value) of any candidate, None
+    when none has one.  timings: seconds (``planner.plan`` stages; ``total`` = wall time
+    from its first task to its last).  reused: its result came from an earlier run.
+    """
+
+    specification: str
+    status: str
+    inputs: str
+    samples: int
+    seed: int
+    file: str | None = None
+    candidates: int = 0
+    passing: int = 0
+    best_epsilon: float | None = None
+    best_score: float | None = None
+    timings: dict[str, float] = field(default_factory=dict)
+    reused: bool = False
+    reason: str | None = None
+    diagnostics: tuple[dict[str, Any], ...] = ()
+
+    @property
+    def exit_code(self) -> int:
+        """What ``gddl plan`` exits with for this specification: 0 a grasp passes, 1 none,
+        2 refused."""
+        return 2 if self.status != "planned" else (0 if self.passing else 1)
+
+
+def result_file(specification: str) -> str:
+    """The file name of a specification's result (qualified names are file-name safe)."""
+    return f"{specification}.json"
+
+
+def _epsilon(result: PlanResult) -> float | None:
+    values = [float(c.value) for g in result.grasps for c in g.criteria
+              if c.criterion in ("ForceClosure", "EpsilonQuality") and c.value is not None
+              and math.isfinite(float(c.value))]
+    return max(values) if values else None
+
+
+def planned(result: PlanResult, inputs: str, reused: bool = False) -> Entry:
+    """The entry of a planned specification."""
+    return Entry(result.specification, "planned", inputs, result.samples, result.seed,
+                 result_file(result.specification), result.candidates,
+                 sum(g.passed for g in result.grasps), _epsilon(result),
+                 float(result.grasps[0].score) if result.grasps else None,
+                 {k: float(v) for k, v in result.timings.items()}, reused)
+
+
+def diagnostic_json(d: Diagnostic) -> dict[str, Any]:
+    """A diagnostic as ``gddl check --format json`` writes it (1-based lines, columns)."""
+    s = d.span
+    return {"path": s.path, "line": s.line + 1, "column": s.col + 1, "end_line": s.end_line + 1,
+            "end_column": s.end_col + 1, "severity": d.severity, "code": d.code, "message": d.message,
+            "related": [{"path": r.span.path, "line": r.span.line + 1, "column": r.span.col + 1,
+                         "message": r.message} for r in d.related]}
+
+
+def refused(specification: str, inputs: str, samples: int, seed: int, reason: str,
+            diagnostics: tuple[Diagnostic, ...]) -> Entry:
+    """The entry of a specification that cannot be planned."""
+    return Entry(specification, "refused", inputs, samples, seed, reason=reason,
+                 diagnostics=tuple(diagnostic_json(d) for d in diagnostics))
+
+
+def _json_number(x: float | None) -> float | str | None:
+    if x is None or math.isfinite(x):
+        return x
+    return "NaN" if math.isnan(x) else ("Infinity" if x > 0 else "-Infinity")
+
+
+def write_index(out: Path, entries: dict[str, Entry], run: dict[str, Any]) -> None:
+    """Write ``out/index.json``: ``run`` (samples, seed, settings, scheduler, workers,
+    timings) and the entries sorted by specification."""
+    items = []
+    for name in sorted(entries):
+        item = asdict(entries[name])
+        item["best_epsilon"], item["best_score"] = _json_number(item["best_epsilon"]), _json_number(item["best_score"])
+        item["diagnostics"] = list(item["diagnostics"])
+        items.append(item)
+    doc = {"schema": SCHEMA, **run, "specifications": items}
+    write_atomic(out / INDEX, (json.dumps(doc, indent=2, allow_nan=False) + "\n").encode("utf-8"))
+
+
+def read_index(out: Path) -> dict[str, Entry]:
+    """The entries of an earlier ``index.json`` in ``out`` (empty when there is none or
+    it cannot be read: then everything is planned again)."""
+    try:
+        doc = json.loads((out / INDEX).read_text(encoding="utf-8"))
+        if doc.get("schema") != SCHEMA:
+            return {}
+        entries = {}
+        for item in doc["specifications"]:
+            item = dict(item)
+            for key in ("best_epsilon", "best_score"):
+                if isinstance(item.get(key), str):
+                    item[key] = float(item[key].replace("Infinity", "inf"))
+            item["diagnostics"] = tuple(item.get("diagnostics") or ())
+            entry = Entry(**item)
+            entries[entry.specification] = entry
+        return entries
+    except (OSError, ValueError, TypeError, KeyError, AttributeError):
+        return {}
+
+
+def reusable(out: Path, entry: Entry | None, inputs: str) -> PlanResult | None:
+    """The earlier result of ``entry`` when it was planned from the same ``inputs`` and
+    its file still reads as that plan; None otherwise."""
+    if entry is None or entry.status != "planned" or entry.inputs != inputs or not entry.file:
+        return None
+    try:
+        result = read_json(out / entry.file)
+    except (OSError, ValueError):
+        return None
+    if (result.specification, result.samples, result.seed) != (entry.specification, entry.samples, entry.seed):
+        return None
+    return result

@@ -1,0 +1,169 @@
+"""`gddl batch` and `gddl plan --scheduler` on a real Dask cluster (a scheduler and two
+workers started as processes on 127.0.0.1): the results are those of `gddl plan`, a
+worker killed mid-batch loses nothing, finished specifications are reused, and a
+scheduler that cannot be reached is one line and exit 2."""
+from __future__ import annotations
+
+import json
+import shutil
+import socket
+import time
+
+import pytest
+
+from gddl_lang.analysis import analyze
+from gddl_lang.cli import main
+from planner.batch.cluster import open_cluster
+from planner.batch.runner import run_batch
+from planner.plan import plan
+from planner.result import read_json, to_json
+from planner.settings import Settings
+
+from .dask_cluster import start_cluster
+from .workspace import EXAMPLES, SPRAY_SPEC, workspace
+
+SAMPLES, SEED = 6, 2
+MUG_SPEC = "mug.gripper_carry_mug"
+REFUSED = "gripper_spray_with_spray_bottle"      # the spray bottle example's deliberate error
+ROOTS = [str(p) for p in [EXAMPLES / "spray_bottle", EXAMPLES / "mug", EXAMPLES / "hands"]]
+
+
+@pytest.fixture(scope="module")
+def cluster(tmp_path_factory):
+    c = start_cluster(tmp_path_factory.mktemp("dask"))
+    yield c
+    c.stop()
+
+
+def without_timings(data: dict) -> dict:
+    data = dict(data)
+    data.pop("timings")
+    return data
+
+
+def serial_json(spec: str, samples: int, seed: int, tmp_path, **flags) -> dict:
+    """What `gddl plan --out` writes for one specification, planned in this process."""
+    out = tmp_path / f"serial-{spec}-{samples}-{seed}.json"
+    extra = [x for k, v in flags.items() for x in (f"--{k.replace('_', '-')}", str(v))]
+    assert main(["plan", *ROOTS, "--spec", spec, "--samples", str(samples), "--seed", str(seed),
+                 "--out", str(out), "--quiet", *extra]) in (0, 1)
+    return json.loads(out.read_text())
+
+
+def batch(out, *extra: str) -> int:
+    return main(["batch", *ROOTS, "--samples", str(SAMPLES), "--seed", str(SEED), "--out", str(out),
+                 "--quiet", *extra])
+
+
+def test_batch_on_a_cluster_gives_the_plans_of_gddl_plan(cluster, tmp_path, capsys):
+    out = tmp_path / "results"
+    assert batch(out, "--scheduler", cluster.address) == 2          # the refused specification
+    printed = capsys.readouterr().out
+    assert f"{REFUSED}: refused" in printed and "hand-cannot-perform-task" in printed
+    for spec in (SPRAY_SPEC, MUG_SPEC):
+        got = json.loads((out / f"{spec}.json").read_text())
+        assert without_timings(got) == without_timings(serial_json(spec, SAMPLES, SEED, tmp_path))
+        assert got["timings"]["total"] > 0 and got["timings"]["collision"] > 0
+    index = json.loads((out / "index.json").read_text())
+    assert index["schema"] == "gddl-batch/1" and (index["samples"], index["seed"]) == (SAMPLES, SEED)
+    entries = {e["specification"]: e for e in index["specifications"]}
+    assert set(entries) == {SPRAY_SPEC, MUG_SPEC, REFUSED}
+    refused = entries[REFUSED]
+    assert refused["status"] == "refused" and refused["file"] is None
+    assert [d["code"] for d in refused["diagnostics"]] == ["hand-cannot-perform-task"]
+    assert refused["diagnostics"][0]["path"].endswith("prototype.gddl") and refused["diagnostics"][0]["line"] > 0
+    for spec in (SPRAY_SPEC, MUG_SPEC):
+        e, result = entries[spec], read_json(out / f"{spec}.json")
+        assert e["status"] == "planned" and e["file"] == f"{spec}.json" and not e["reused"]
+        assert e["passing"] == sum(g.passed for g in result.grasps) and e["candidates"] == result.candidates
+        assert e["best_epsilon"] == max(c.value for g in result.grasps for c in g.criteria
+                                        if c.criterion in ("ForceClosure", "EpsilonQuality") and c.value is not None)
+        assert e["inputs"].startswith("sha256:")
+
+
+def test_resume_reuses_what_is_unchanged_and_force_plans_again(cluster, tmp_path, capsys):
+    out = tmp_path / "results"
+    assert batch(out, "--scheduler", cluster.address, "--spec", "*_spray_*") == 2
+    first = (out / f"{SPRAY_SPEC}.json").read_bytes()
+    stamp = (out / f"{SPRAY_SPEC}.json").stat().st_mtime_ns
+    capsys.readouterr()
+    # no cluster is needed when nothing is left to plan: an unreachable one is never asked
+    assert batch(out, "--scheduler", "tcp://127.0.0.1:9", "--spec", "*_spray_*") == 2
+    printed = capsys.readouterr().out
+    assert f"{SPRAY_SPEC}: " in printed and "(reused)" in printed
+    assert (out / f"{SPRAY_SPEC}.json").stat().st_mtime_ns == stamp
+    index = {e["specification"]: e for e in json.loads((out / "index.json").read_text())["specifications"]}
+    assert index[SPRAY_SPEC]["reused"] is True
+    # other settings are other inputs: planned again, into the same file
+    assert batch(out, "--scheduler", cluster.address, "--spec", SPRAY_SPEC, "--cone-edges", "6") in (0, 1)
+    assert "(reused)" not in capsys.readouterr().out
+    assert json.loads((out / f"{SPRAY_SPEC}.json").read_text())["settings"]["cone_edges"] == 6
+    # --force plans again although nothing changed
+    assert batch(out, "--scheduler", cluster.address, "--spec", SPRAY_SPEC, "--cone-edges", "6", "--force") in (0, 1)
+    assert "(reused)" not in capsys.readouterr().out
+    assert (out / f"{SPRAY_SPEC}.json").read_bytes() != first
+
+
+def test_an_edited_workspace_file_plans_again(cluster, tmp_path, capsys):
+    for name in ("spray_bottle", "hands"):
+        shutil.copytree(EXAMPLES / name, tmp_path / "ws" / name)
+    roots = [str(tmp_path / "ws" / "spray_bottle"), str(tmp_path / "ws" / "hands")]
+    out = tmp_path / "results"
+    args = ["batch", *roots, "--spec", SPRAY_SPEC, "--samples", "2", "--out", str(out), "--quiet",
+            "--scheduler", cluster.address]
+    assert main(args) in (0, 1)
+    assert main(args) in (0, 1) and "(reused)" in capsys.readouterr().out
+    prototype = tmp_path / "ws" / "spray_bottle" / "prototype.gddl"
+    prototype.write_text(prototype.read_text() + "\n// an edit\n")
+    assert main(args) in (0, 1) and "(reused)" not in capsys.readouterr().out
+
+
+def test_plan_with_a_scheduler_is_the_plan(cluster, tmp_path):
+    out = tmp_path / "on-cluster.json"
+    assert main(["plan", *ROOTS, "--spec", MUG_SPEC, "--samples", str(SAMPLES), "--seed", "5", "--out", str(out),
+                 "--quiet", "--scheduler", cluster.address]) in (0, 1)
+    assert without_timings(json.loads(out.read_text())) == without_timings(serial_json(MUG_SPEC, SAMPLES, 5, tmp_path))
+
+
+def _closed_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_an_unreachable_scheduler_is_one_line_and_exit_2(tmp_path, capsys):
+    start = time.monotonic()
+    address = f"tcp://127.0.0.1:{_closed_port()}"
+    assert batch(tmp_path / "out", "--scheduler", address, "--spec", SPRAY_SPEC, "--connect-timeout", "2") == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [f"gddl batch: cannot reach the Dask scheduler at {address}: "
+                   f"Timed out trying to connect to {address} after 2 s"]
+    assert time.monotonic() - start < 30
+    # nothing was planned, and the index says what was not
+    assert not (tmp_path / "out" / f"{SPRAY_SPEC}.json").exists()
+
+
+def test_a_worker_killed_mid_batch_loses_nothing(cluster, tmp_path):
+    """SIGKILL one of the two workers as soon as the first chunk is in: the other one
+    finishes every chunk, and each plan is the serial one.  (Last: it costs a worker.)"""
+    assert all(w.poll() is None for w in cluster.workers)
+    samples = 16
+    analysis = analyze(ROOTS)
+    killed = []
+
+    def progress(done: int, total: int) -> None:
+        if not killed:
+            cluster.kill_worker(0)
+            killed.append(done)
+
+    out = tmp_path / "results"
+    report = run_batch(analysis, ROOTS, [SPRAY_SPEC, MUG_SPEC], out, samples, SEED, Settings(),
+                       lambda: open_cluster(cluster.address), progress=progress)
+    assert killed and killed[0] < 2 * samples
+    assert cluster.workers[0].wait(timeout=10) == -9
+    for spec in (SPRAY_SPEC, MUG_SPEC):
+        got = json.loads((out / f"{spec}.json").read_text())
+        assert got["candidates"] + len(got["failures"]) == samples
+        want = json.loads(json.dumps(to_json(plan(analysis, spec, samples=samples, seed=SEED))))
+        assert without_timings(got) == without_timings(want)
+    assert {e.status for e in report.entries.values()} == {"planned"}
