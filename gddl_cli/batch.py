@@ -27,6 +27,9 @@ from planner.batch.runner import BatchError, run_batch, select
 from planner.cli import _positive, add_settings_arguments, settings_from_args
 
 
+DEFAULT_WORKERS = 2
+
+
 def add_parser(subparsers) -> None:
     p = subparsers.add_parser(
         "batch", help="plan every specification of a workspace on a Dask cluster",
@@ -41,7 +44,7 @@ def add_parser(subparsers) -> None:
     p.add_argument("--seed", type=int, default=0, help="sampler seed (default 0)")
     p.add_argument("--out", required=True, metavar="DIR", help="folder of the results and index.json")
     where = p.add_mutually_exclusive_group()
-    where.add_argument("--workers", type=_positive, default=2,
+    where.add_argument("--workers", type=_positive, default=None,
                        help="worker processes of the embedded local cluster (default 2)")
     where.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="use this running Dask cluster")
     p.add_argument("--connect-timeout", type=_positive, default=20, metavar="SECONDS",
@@ -75,6 +78,7 @@ def _batch(args) -> int:
     except ValueError as err:
         print(f"gddl batch: {err}", file=sys.stderr)
         return 2
+    workers = args.workers or DEFAULT_WORKERS
     analysis = analyze(args.paths, package_path=package_path(args))
     names = select(analysis, args.spec)
     if not names:
@@ -86,10 +90,10 @@ def _batch(args) -> int:
     try:
         with progress_reporter("gddl batch", quiet=args.quiet) as shown:
             report = run_batch(analysis, args.paths, names, out, args.samples, args.seed, settings,
-                               lambda: open_cluster(args.scheduler, args.workers, args.connect_timeout), force=args.force,
+                               lambda: open_cluster(args.scheduler, workers, args.connect_timeout), force=args.force,
                                progress=shown.update, on_entry=_print_entry,
                                run_info={"scheduler": args.scheduler or "local",
-                                         "workers": None if args.scheduler else args.workers})
+                                         "workers": None if args.scheduler else workers})
     except BatchError as err:
         print(f"gddl batch: {err}", file=sys.stderr)
         return 2

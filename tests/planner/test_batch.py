@@ -118,6 +118,49 @@ def test_an_edited_workspace_file_plans_again(cluster, tmp_path, capsys):
     assert main(args) in (0, 1) and "(reused)" not in capsys.readouterr().out
 
 
+def test_workers_read_no_workspace_file(cluster, tmp_path):
+    """The workspace is deleted once the problems are built, before any task is sent:
+    the workers plan from what travelled with the tasks."""
+    ws = tmp_path / "ws"
+    for name in ("mug", "hands"):
+        shutil.copytree(EXAMPLES / name, ws / name)
+    roots = [str(ws / "mug"), str(ws / "hands")]
+    analysis = analyze(roots)
+    want = json.loads(json.dumps(to_json(plan(analysis, MUG_SPEC, samples=SAMPLES, seed=SEED))))
+
+    def cluster_without_the_files():
+        shutil.rmtree(ws)
+        return open_cluster(cluster.address)
+
+    out = tmp_path / "results"
+    run_batch(analysis, roots, [MUG_SPEC], out, SAMPLES, SEED, Settings(), cluster_without_the_files)
+    assert not ws.exists()
+    assert without_timings(json.loads((out / f"{MUG_SPEC}.json").read_text())) == without_timings(want)
+
+
+def test_the_default_is_an_embedded_local_cluster(tmp_path, capsys):
+    out = tmp_path / "results"
+    assert main(["batch", *ROOTS, "--spec", MUG_SPEC, "--samples", "4", "--seed", str(SEED), "--out", str(out),
+                 "--quiet", "--workers", "2"]) in (0, 1)
+    assert f"{MUG_SPEC}: " in capsys.readouterr().out
+    index = json.loads((out / "index.json").read_text())
+    assert (index["scheduler"], index["workers"]) == ("local", 2)
+    assert without_timings(json.loads((out / f"{MUG_SPEC}.json").read_text())) == \
+        without_timings(serial_json(MUG_SPEC, 4, SEED, tmp_path))
+
+
+def test_usage_errors_exit_2_with_one_line(tmp_path, capsys):
+    not_a_folder = tmp_path / "file"
+    not_a_folder.write_text("")
+    assert batch(not_a_folder) == 2
+    assert capsys.readouterr().err.strip() == f"gddl batch: --out {not_a_folder} is not a folder"
+    assert batch(tmp_path / "out", "--spec", "no_such_*") == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("gddl batch: no GraspSpecification matches 'no_such_*' (there are: ")
+    assert main(["batch", *ROOTS, "--out", str(tmp_path / "o"), "--workers", "2", "--scheduler", "tcp://x:1"]) == 2
+    assert not (tmp_path / "o").exists()
+
+
 def test_plan_with_a_scheduler_is_the_plan(cluster, tmp_path):
     out = tmp_path / "on-cluster.json"
     assert main(["plan", *ROOTS, "--spec", MUG_SPEC, "--samples", str(SAMPLES), "--seed", "5", "--out", str(out),
