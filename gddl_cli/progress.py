@@ -10,7 +10,8 @@ total)`` is the ``progress`` callback of ``planner.plan.plan`` and of the batch 
   ``gddl plan: 30/60 samples (50%), 12.4 samples/s, about 2 s left``.
 * ``quiet``: nothing.
 
-Stdout is left alone (it carries the results).
+Stdout is left alone (it carries the results); only when it is the terminal too are its
+lines printed above the bar, so that the bar stays whole.
 """
 from __future__ import annotations
 
@@ -85,7 +86,7 @@ class _Bar:
                             TextColumn(unit), TaskProgressColumn(), Rate(), TimeElapsedColumn(),
                             TextColumn("ETA"), TimeRemainingColumn(),
                             console=Console(file=stream), transient=False,
-                            redirect_stdout=False, redirect_stderr=False)
+                            redirect_stdout=_is_tty(sys.stdout), redirect_stderr=False)
         self.task = self.bar.add_task(label, total=None)
 
     def update(self, done: int, total: int) -> None:
@@ -104,8 +105,11 @@ def progress_reporter(label: str, unit: str = "samples", quiet: bool = False, st
     stream = sys.stderr if stream is None else stream
     if quiet:
         return _Silent()
+    return _Bar(label, unit, stream) if _is_tty(stream) else _Lines(label, unit, stream)
+
+
+def _is_tty(stream) -> bool:
     try:
-        tty = stream.isatty()
+        return bool(stream.isatty())
     except (AttributeError, ValueError):
-        tty = False
-    return _Bar(label, unit, stream) if tty else _Lines(label, unit, stream)
+        return False

@@ -1,7 +1,7 @@
 """The project's only use of Dask: a cluster to run chunk tasks on, and their results.
 
 ``open_cluster(None, workers)`` starts an embedded ``LocalCluster`` of ``workers``
-worker processes (one thread each) on 127.0.0.1 with no dashboard; ``open_cluster(
+worker processes (one thread each), every port on 127.0.0.1, with no dashboard; ``open_cluster(
 "tcp://HOST:PORT")`` connects to a running scheduler (``dask scheduler`` /
 ``dask worker``, or any deployment).  Every wait is bounded: connecting
 (``CONNECT_TIMEOUT``), waiting for a first worker, and a cluster left without workers
@@ -111,8 +111,10 @@ def open_cluster(scheduler: str | None, workers: int = 2, timeout: float = CONNE
     local = None
     try:
         if scheduler is None:
+            # No dashboard (bokeh is not installed); the scheduler's small HTTP endpoint
+            # (health, metrics) takes a free port on 127.0.0.1, not the fixed :8787.
             local = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                                 dashboard_address=None, silence_logs=logging.CRITICAL)
+                                 dashboard_address="127.0.0.1:0", silence_logs=logging.CRITICAL)
             client = Client(local, timeout=timeout)
         else:
             client = Client(scheduler, timeout=timeout)

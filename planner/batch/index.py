@@ -132,7 +132,8 @@ def read_index(out: Path) -> dict[str, Entry]:
 def reusable(out: Path, entry: Entry | None, inputs: str) -> PlanResult | None:
     """The earlier result of ``entry`` when it was planned from the same ``inputs`` and
     its file still reads as that plan; None otherwise."""
-    if entry is None or entry.status != "planned" or entry.inputs != inputs or not entry.file:
+    if (entry is None or entry.status != "planned" or entry.inputs != inputs
+            or entry.file != result_file(entry.specification)):    # never a path the index chose
         return None
     try:
         result = read_json(out / entry.file)

@@ -7,6 +7,8 @@ from __future__ import annotations
 import json
 import shutil
 import socket
+import subprocess
+import sys
 import time
 
 import pytest
@@ -184,6 +186,20 @@ def test_an_unreachable_scheduler_is_one_line_and_exit_2(tmp_path, capsys):
     assert time.monotonic() - start < 30
     # nothing was planned, and the index says what was not
     assert not (tmp_path / "out" / f"{SPRAY_SPEC}.json").exists()
+
+
+def test_batch_progress_is_a_bar_on_a_terminal_and_lines_in_a_pipe(cluster, tmp_path):
+    from tests.cli.test_progress import _run_on_pty
+    cmd = [sys.executable, "-m", "gddl_lang.cli", "batch", *ROOTS, "--spec", MUG_SPEC, "--samples", "4",
+           "--scheduler", cluster.address, "--force"]
+    code, out, tty = _run_on_pty([*cmd, "--out", str(tmp_path / "a")])
+    assert code in (0, 1)
+    assert "━" in tty and "4/4" in tty and "samples/s" in tty and "ETA" in tty
+    assert f"{MUG_SPEC}: " in out and "━" not in out
+    piped = subprocess.run([*cmd, "--out", str(tmp_path / "b")], capture_output=True, text=True, timeout=120)
+    assert piped.returncode == code
+    assert piped.stderr.splitlines()[-1].startswith("gddl batch: 4/4 samples (100%), ")
+    assert "\x1b[" not in piped.stderr
 
 
 def test_a_worker_killed_mid_batch_loses_nothing(cluster, tmp_path):
