@@ -26,8 +26,8 @@ class Entry:
     ``diagnostics`` say why).  inputs: the hash of its inputs (planner.batch.inputs).
     passing: grasps that pass every criterion, of ``candidates``.  best_epsilon: the
     largest epsilon quality (ForceClosure/EpsilonQuality value) of any candidate, None
-    when none has one.  timings: seconds (``planner.plan`` stages; ``total`` = wall time
-    from its first task to its last).  reused: its result came from an earlier run.
+    when none has one.  timings: seconds (``planner.plan`` stages; ``total`` = build time
+    plus the wall time from its submission to its last chunk).  reused: its result came from an earlier run.
     """
 
     specification: str

@@ -5,8 +5,8 @@ Every plan is built on the client (``build_problem``), sent to the workers as by
 chunks of all plans are submitted at once, and a plan's result is assembled, ranked and
 written as soon as its last chunk is in.  The result is the one ``planner.plan.plan``
 gives for the same samples and seed, but for its ``timings``: the stage times are summed
-over the workers as there, and ``total`` is the wall time from the plan's submission to
-its last chunk (time spent waiting behind other plans included).
+over the workers as there, and ``total`` is the problem's build time plus the wall time
+from the plan's submission to its last chunk (waiting behind other plans included).
 
 ``run_batch`` adds the output folder: one ``gddl-plan/1`` file per specification and
 ``index.json`` (``planner.batch.index``); a specification whose earlier result was
