@@ -60,7 +60,9 @@ def batch(out, *extra: str) -> int:
 def test_batch_on_a_cluster_gives_the_plans_of_gddl_plan(cluster, tmp_path, capsys):
     out = tmp_path / "results"
     assert batch(out, "--scheduler", cluster.address) == 2          # the refused specification
-    printed = capsys.readouterr().out
+    captured = capsys.readouterr()
+    printed = captured.out
+    assert captured.err == ""                                        # --quiet: no progress
     assert f"{REFUSED}: refused" in printed and "hand-cannot-perform-task" in printed
     for spec in (SPRAY_SPEC, MUG_SPEC):
         got = json.loads((out / f"{spec}.json").read_text())
@@ -161,6 +163,26 @@ def test_usage_errors_exit_2_with_one_line(tmp_path, capsys):
     assert len(err) == 1 and err[0].startswith("gddl batch: no GraspSpecification matches 'no_such_*' (there are: ")
     assert main(["batch", *ROOTS, "--out", str(tmp_path / "o"), "--workers", "2", "--scheduler", "tcp://x:1"]) == 2
     assert not (tmp_path / "o").exists()
+
+
+def test_an_index_never_sends_a_read_outside_the_output_folder(tmp_path):
+    """An earlier index whose entry names another file than NAME.json is not trusted."""
+    from planner.batch.index import Entry, read_index, reusable, write_index
+    out = tmp_path / "out"
+    out.mkdir()
+    from planner.result import PlanResult, write_json
+    result = PlanResult(SPRAY_SPEC, "hand", "object", SAMPLES, SEED, 0)
+    write_json(tmp_path / "outside.json", result)
+    write_json(out / f"{SPRAY_SPEC}.json", result)
+    entry = Entry(SPRAY_SPEC, "planned", "sha256:x", SAMPLES, SEED, file="../outside.json")
+    write_index(out, {SPRAY_SPEC: entry}, {"samples": SAMPLES, "seed": SEED})
+    assert read_index(out)[SPRAY_SPEC] == entry
+    assert reusable(out, read_index(out)[SPRAY_SPEC], "sha256:x") is None
+    named = Entry(SPRAY_SPEC, "planned", "sha256:x", SAMPLES, SEED, file=f"{SPRAY_SPEC}.json")
+    assert reusable(out, named, "sha256:x").specification == SPRAY_SPEC      # the file it may name
+    assert reusable(out, named, "sha256:other") is None                       # other inputs
+    (out / "index.json").write_text("not json")
+    assert read_index(out) == {}
 
 
 def test_plan_with_a_scheduler_is_the_plan(cluster, tmp_path):
