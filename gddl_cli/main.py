@@ -10,9 +10,9 @@ import os
 import sys
 from typing import Sequence
 
-from . import check, format as format_, plan
+from . import batch, check, format as format_, plan
 
-SUBCOMMANDS = (check, format_, plan)
+SUBCOMMANDS = (check, format_, plan, batch)
 
 
 def build_parser() -> argparse.ArgumentParser:

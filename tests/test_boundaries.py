@@ -129,6 +129,10 @@ def test_only_xacro_expand_imports_xacro():
     assert _users("xacro") == ["gddl_lang/xacro_expand.py"]
 
 
+def test_only_batch_cluster_imports_dask():
+    assert _users("dask") + _users("distributed") == ["planner/batch/cluster.py"]
+
+
 def test_language_core_does_not_print():
     for p in _modules("gddl_lang"):
         assert "print(" not in p.read_text(encoding="utf-8"), f"{p} prints"
