@@ -96,6 +96,41 @@ class CriterionResult:
     reason: str | None = None
 
 
+@dataclass(frozen=True)
+class PhysicsTest:
+    """One disturbance of a physics replay: the object's largest ``displacement`` (m, of
+    its centre of mass) and ``rotation`` (rad) relative to the hand during the test, and
+    whether both stayed within the hold limits (``planner.physics``)."""
+
+    name: str
+    held: bool
+    displacement: float
+    rotation: float
+
+
+@dataclass(frozen=True)
+class JointPushCheck:
+    """A joint-activation task in physics: how far the closed hand moved ``joint``
+    (rad or m, signed) and whether it moved the required way by the required amount."""
+
+    joint: str
+    moved: float
+    direction_ok: bool
+
+
+@dataclass(frozen=True)
+class PhysicsResult:
+    """The physics replay of one grasp (``planner.physics``): the engine and version, the
+    verdict (every test held), the tests, the joint push (None without an activation
+    task) and, when the replay could not run, ``reason`` (then ``held`` is False)."""
+
+    engine: str
+    held: bool
+    tests: tuple[PhysicsTest, ...] = ()
+    joint_push: JointPushCheck | None = None
+    reason: str | None = None
+
+
 @dataclass(frozen=True, eq=False)
 class GraspResult:
     """One simulated grasp.
@@ -108,6 +143,7 @@ class GraspResult:
     choice: the subconfiguration choice, ``template: subconf + subconf``.
     contacts, criteria: as above.
     sample: the index of the approach sample (the same seed gives the same samples).
+    physics: the physics replay's verdict, None when the grasp was not replayed.
     """
 
     rank: int
@@ -119,6 +155,7 @@ class GraspResult:
     contacts: tuple[Contact, ...] = ()
     criteria: tuple[CriterionResult, ...] = ()
     sample: int = -1          # index of the approach sample it came from (-1: unknown)
+    physics: PhysicsResult | None = None
 
     def __post_init__(self) -> None:
         pose = _frozen_array(self.wrist_pose, (4, 4), "GraspResult.wrist_pose")
@@ -236,12 +273,36 @@ def _criterion_json(c: CriterionResult) -> dict[str, Any]:
             "threshold": _num(c.threshold), "passed": bool(c.passed), "reason": c.reason}
 
 
+def physics_json(p: PhysicsResult) -> dict[str, Any]:
+    """The ``physics`` object of a validated grasp (docs/planner.md)."""
+    push = p.joint_push
+    out = {"engine": p.engine, "held": bool(p.held),
+           "tests": [{"name": t.name, "held": bool(t.held), "displacement": _num(t.displacement),
+                      "rotation": _num(t.rotation)} for t in p.tests],
+           "joint_push": None if push is None else {"joint": push.joint, "moved": _num(push.moved),
+                                                    "direction_ok": bool(push.direction_ok)}}
+    if p.reason is not None:
+        out["reason"] = p.reason
+    return out
+
+
+def physics_from_json(d: dict[str, Any]) -> PhysicsResult:
+    push = d.get("joint_push")
+    return PhysicsResult(str(d["engine"]), bool(d["held"]),
+                         tuple(PhysicsTest(str(t["name"]), bool(t["held"]), _unnum(t["displacement"]),
+                                           _unnum(t["rotation"])) for t in d.get("tests") or ()),
+                         None if push is None else JointPushCheck(str(push["joint"]), _unnum(push["moved"]),
+                                                                  bool(push["direction_ok"])),
+                         d.get("reason"))
+
+
 def _grasp_json(g: GraspResult) -> dict[str, Any]:
+    extra = {} if g.physics is None else {"physics": physics_json(g.physics)}
     return {"rank": int(g.rank), "sample": int(g.sample), "score": _num(g.score), "passed": bool(g.passed),
             "choice": g.choice, "wrist_pose": pose_json(g.wrist_pose),
             "joints": {k: _num(v) for k, v in g.joints.items()},
             "contacts": [_contact_json(c) for c in g.contacts],
-            "criteria": [_criterion_json(c) for c in g.criteria]}
+            "criteria": [_criterion_json(c) for c in g.criteria], **extra}
 
 
 def to_json(plan: PlanResult) -> dict[str, Any]:
@@ -278,7 +339,8 @@ def from_json(data: dict[str, Any]) -> PlanResult:
                                                        value=_unnum(c["value"]),
                                                        threshold=_unnum(c["threshold"]),
                                                        passed=bool(c["passed"]), reason=c["reason"])
-                                       for c in g["criteria"]))
+                                       for c in g["criteria"]),
+                        physics=physics_from_json(g["physics"]) if g.get("physics") is not None else None)
             for g in data["grasps"])
         return PlanResult(specification=data["specification"], hand=data["hand"], object=data["object"],
                           samples=int(data["samples"]), seed=int(data["seed"]),
