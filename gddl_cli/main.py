@@ -10,9 +10,9 @@ import os
 import sys
 from typing import Sequence
 
-from . import check, format as format_, plan
+from . import check, format as format_, plan, validate
 
-SUBCOMMANDS = (check, format_, plan)
+SUBCOMMANDS = (check, format_, plan, validate)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -1,5 +1,5 @@
 """`gddl plan PATH... --spec NAME [--samples N] [--seed S] [--workers K] [--out result.json]
-[--render grasp.png]`: plan grasps for a GraspSpecification and print them ranked.
+[--render grasp.png] [--physics N]`: plan grasps for a GraspSpecification and print them ranked.
 
 Exit codes: 0 when some grasp passes every criterion, 1 when none does, 2 when the
 specification has errors (printed as diagnostics), cannot be planned, or the command
@@ -41,6 +41,8 @@ def add_parser(subparsers) -> None:
     p.add_argument("--workers", type=_positive, default=1, help="worker processes (default 1)")
     p.add_argument("--out", help="write the ranked grasps as JSON (schema gddl-plan/1)")
     p.add_argument("--render", help="draw the best grasp to this PNG file")
+    p.add_argument("--physics", type=_positive, metavar="N",
+                   help="replay the best N grasps in MuJoCo (gravity in six directions, task wrenches)")
     add_settings_arguments(p)
     add_package_path_argument(p)
     p.set_defaults(func=run)
@@ -142,6 +144,9 @@ def _plan(args) -> int:
                       problem=built, settings=settings)
     except PlanError as error:
         return _report_error(error.error)
+    if args.physics:
+        from planner.physics.validate import validate_plan
+        result = validate_plan(built, result, args.physics)
     verdict = 0 if any(g.passed for g in result.grasps) else 1
     written = []
     writers = [(args.out, "wrote", lambda: write_json(args.out, result))]
@@ -191,18 +196,31 @@ def print_table(result: PlanResult, rows: int = TABLE_ROWS) -> None:
         print("failed criteria: " + ", ".join(f"{name} {n}" for name, n in failed.items()))
     if not result.grasps:
         return
+    physics = any(g.physics is not None for g in result.grasps)
     print(f"{'rank':>4}  {'pass':<4}  {'score':>7}  {'epsilon':>8}  {'contacts':>8}  "
-          f"{'wrist x, y, z (m)':<26}  failed criteria")
+          f"{'wrist x, y, z (m)':<26}  " + (f"{'physics':<12}  " if physics else "") + "failed criteria")
     for g in result.grasps[:rows]:
         failed = [f"{c.task.rsplit('.', 1)[-1]}.{c.criterion}" for c in g.criteria if not c.passed]
         x, y, z = g.wrist_pose[:3, 3]
         print(f"{g.rank:>4}  {'yes' if g.passed else 'no':<4}  {g.score:>7.4f}  {_epsilon(g):>8.4f}  "
-              f"{len(g.contacts):>8}  {f'{x:+.4f}, {y:+.4f}, {z:+.4f}':<26}  {', '.join(failed) or '-'}")
+              f"{len(g.contacts):>8}  {f'{x:+.4f}, {y:+.4f}, {z:+.4f}':<26}  "
+              + (f"{physics_label(g):<12}  " if physics else "") + f"{', '.join(failed) or '-'}")
     if len(result.grasps) > rows:
         print(f"... {len(result.grasps) - rows} more (see --out)")
     best = result.grasps[0]
     print(f"best: {best.choice}; contacts: "
           + ", ".join(f"{c.hand_link} on {c.object_link}" for c in best.contacts))
+
+
+def physics_label(g: GraspResult) -> str:
+    """``held``, ``slips`` or ``error``, plus the joint push (``push ok``/``no push``); ``-`` untested."""
+    p = g.physics
+    if p is None:
+        return "-"
+    label = "error" if p.reason else ("held" if p.held else "slips")
+    if p.joint_push is not None:
+        label += ", push ok" if p.joint_push.direction_ok else ", no push"
+    return label
 
 
 def _model(result: PlanResult) -> str:

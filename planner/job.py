@@ -1,7 +1,8 @@
 """A plan run as a separate process for an editor: `python -m planner.job REQUEST.json`.
 
 The request (JSON): `{"roots": [...], "files": [...], "overlays": {path: text}, "spec":
-name, "samples": N, "seed": S, "out": result.json, "report": report.md | null}`; `files`
+name, "samples": N, "seed": S, "physics": K (optional: replay the best K grasps in MuJoCo),
+"out": result.json, "report": report.md | null}`; `files`
 are the workspace's files exactly as the language server has them (its exclusions
 applied; without `files`, every file under `roots` that `.gddlignore` keeps), overlays
 are the editor's unsaved texts. The job prints one JSON event per line on stdout:
@@ -82,6 +83,11 @@ def run(request: dict) -> int:
     except PlanError as err:
         emit("refused", message=str(err), diagnostics=[])
         return 2
+    physics = int(request.get("physics") or 0)
+    if physics > 0:
+        from planner.physics.validate import validate_plan
+        emit("progress", done=samples, total=samples, phase="physics")
+        result = validate_plan(built, result, physics)
     data = to_json(result)
     data["scene"] = scene_json(built, result.grasps)
     out = Path(request["out"])

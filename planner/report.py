@@ -27,6 +27,8 @@ def summary(plan: PlanResult) -> dict[str, Any]:
     return {"specification": plan.specification, "samples": plan.samples, "candidates": plan.candidates,
             "feasible": len(passed), "best_epsilon": max(eps) if eps else None,
             "best_task_scale": max(tws) if tws else None,
+            "physics_held": sum(bool(g.physics and g.physics.held) for g in plan.grasps),
+            "physics_validated": sum(g.physics is not None for g in plan.grasps),
             "most_failed": [[name, n] for name, n in failed.most_common(3)]}
 
 
@@ -41,6 +43,8 @@ def summary_text(s: dict[str, Any]) -> str:
         bests.append(f"task scale {s['best_task_scale']:.3g}")
     if bests:
         parts.append(", ".join(bests))
+    if s.get("physics_validated"):
+        parts.append(f"{s['physics_held']} of {s['physics_validated']} replayed in physics hold")
     if s.get("most_failed"):
         parts.append("failed most: " + ", ".join(f"{name} ({n})" for name, n in s["most_failed"]))
     return "; ".join(parts)
@@ -54,13 +58,15 @@ def markdown_report(plan: PlanResult, rows: int = 10) -> str:
     if not plan.grasps:
         out.append("No sample led to a grasp with contacts.")
         return "\n".join(out) + "\n"
-    out += ["## Ranked grasps", "", "| rank | passes | score | epsilon | task scale | contacts | failing |",
-            "| --- | --- | --- | --- | --- | --- | --- |"]
+    physics = any(g.physics is not None for g in plan.grasps)
+    out += ["## Ranked grasps", "", "| rank | passes | score | epsilon | task scale | contacts | "
+            + ("physics | " if physics else "") + "failing |",
+            "| --- | --- | --- | --- | --- | --- | " + ("--- | " if physics else "") + "--- |"]
     for g in plan.grasps[:rows]:
         eps, tws = _value(g, "EpsilonQuality", "ForceClosure"), _value(g, "TaskWrenchSpace")
         failing = ", ".join(f"{c.task}: {c.criterion}" for c in g.criteria if not c.passed) or "-"
         out.append(f"| {g.rank} | {'yes' if g.passed else 'no'} | {g.score:.3g} | {_fmt(eps)} | {_fmt(tws)} "
-                   f"| {len(g.contacts)} | {failing} |")
+                   f"| {len(g.contacts)} | " + (f"{physics_text(g)} | " if physics else "") + f"{failing} |")
     best = plan.grasps[0]
     p = best.wrist_pose[:3, 3]
     out += ["", f"## Best grasp (rank {best.rank}, {best.choice})", "",
@@ -75,7 +81,28 @@ def markdown_report(plan: PlanResult, rows: int = 10) -> str:
                    f"({c.point[0]:.4f}, {c.point[1]:.4f}, {c.point[2]:.4f}) |")
     out += ["", "| joint | value |", "| --- | --- |"]
     out += [f"| {name} | {value:.4f} |" for name, value in best.joints.items()]
+    if best.physics is not None:
+        out += ["", f"### Physics ({best.physics.engine}): {physics_text(best)}", ""]
+        if best.physics.tests:
+            out += ["| test | held | displacement (mm) | rotation (deg) |", "| --- | --- | --- | --- |"]
+            out += [f"| {t.name} | {'yes' if t.held else 'no'} | {t.displacement * 1e3:.1f} | "
+                    f"{math.degrees(t.rotation):.1f} |" for t in best.physics.tests]
     return "\n".join(out) + "\n"
+
+
+def physics_text(g: GraspResult) -> str:
+    """The physics verdict in words: ``held``, ``slips (gravity +x, ...)``, ``not replayed: why``
+    or ``-`` (not validated), with the joint push when there is one."""
+    p = g.physics
+    if p is None:
+        return "-"
+    if p.reason:
+        return f"not replayed: {p.reason}"
+    text = "held" if p.held else "slips (" + ", ".join(t.name for t in p.tests if not t.held) + ")"
+    if p.joint_push is not None:
+        text += (f"; {p.joint_push.joint} moved {p.joint_push.moved:+.3g}"
+                 + (" (enough)" if p.joint_push.direction_ok else " (not enough)"))
+    return text
 
 
 def _fmt(v: float | None) -> str:

@@ -145,3 +145,8 @@ def test_modules_fit_a_screen_or_two():
             if (n := len(p.read_text(encoding="utf-8").splitlines())) > MAX_LINES
             and p.relative_to(ROOT).as_posix() not in OVER_THE_LIMIT_FOR_NOW]
     assert long == [], f"modules over {MAX_LINES} lines"
+
+
+def test_only_planner_physics_imports_mujoco():
+    users = [p.relative_to(ROOT).as_posix() for pkg in PACKAGES for p in _modules(pkg) if "mujoco" in _imports(p)]
+    assert users and all(u.startswith("planner/physics/") for u in users), users

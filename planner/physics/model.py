@@ -42,6 +42,7 @@ DEFAULT_EFFORT = 5.0          # N.m (revolute) or N (prismatic) when the URDF ha
 SATURATION_ERROR = 0.05       # rad or m: the actuator gives its full effort beyond this lag
 HAND_DAMPING = 0.05           # N.m.s/rad (N.s/m) on every hand joint
 TIMESTEP = 0.001              # s
+IMPRATIO = 10.0               # frictional-to-normal constraint impedance ratio
 _HAND, _OBJECT = 1, 2         # contype bits: hand geoms collide with object geoms only
 
 
@@ -93,6 +94,10 @@ def build_model(object_robot: m.UrdfRobot, hand_robot: m.UrdfRobot, wrist_pose: 
     scene.option.timestep = TIMESTEP
     scene.option.gravity = [0.0, 0.0, 0.0]
     scene.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    # Elliptic friction cones and a high impratio: MuJoCo's advice against the creep of soft
+    # contacts under sustained tangential load (documentation, "Computation: Contact").
+    scene.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+    scene.option.impratio = IMPRATIO
     scene.compiler.fusestatic = False
     obj = _robot_spec(object_robot)
     hand = _robot_spec(hand_robot)

@@ -12,8 +12,8 @@ Protocol (docs/planner.md, "Physics validation"):
    mass; then every vertex of each primitive task's task wrench space
    (``planner.task_wrench``: the wrench the grasp must apply, so the environment's
    wrench on the object is its negative), applied at the object's centre of mass.
-   The closing itself counts as a test (``close``): a hand that pushes the object away
-   while closing has not grasped it where the plan says.
+   How far the object moved while the hand closed is not judged: the planner closes
+   on a fixed object, the replay on a free one, so a jaw that touches first centres it.
 3. **Verdict.** A test holds when the object's centre of mass moved at most
    ``HOLD_DISPLACEMENT`` (2 cm, DexGraspNet's threshold) and the object turned at most
    ``HOLD_ROTATION`` (10°) relative to the hand, at every step of the test.  The grasp
@@ -41,7 +41,7 @@ SETTLE_TIME = 0.3            # s
 TEST_TIME = 0.5              # s per disturbance
 HOLD_DISPLACEMENT = 0.02     # m
 HOLD_ROTATION = math.radians(10.0)
-PUSH_FRACTION = 0.25         # of the joint's range towards the required limit
+PUSH_FRACTION = 0.10         # of the joint's range towards the required limit (docs: why 10 %)
 PUSH_UNLIMITED = 0.05        # rad or m, for a joint without limits
 GRAVITY = 9.81               # m/s^2
 GRAVITY_DIRECTIONS = (("+x", (1, 0, 0)), ("-x", (-1, 0, 0)), ("+y", (0, 1, 0)),

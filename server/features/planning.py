@@ -170,7 +170,8 @@ async def run_plan(server, arg) -> dict:
         done = await _execute(server, run, token if progress else None, {
             "roots": server.roots or [str(Path(path).parent)], "files": _files(server),
             "overlays": _overlays(server), "spec": spec.qname,
-            "samples": samples, "seed": seed, "out": str(out), "report": str(report),
+            "samples": samples, "seed": seed, "physics": server.settings.physics,
+            "out": str(out), "report": str(report),
             "settings": dict(server.settings.planner), "package_path": list(server.package_path())})
     finally:
         server.plans.pop(spec.qname, None)

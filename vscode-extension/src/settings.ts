@@ -31,6 +31,8 @@ export interface GddlSettings {
     sweepStep?: string;
     coneEdges?: number;
     contactModel?: ContactModel;
+    /** The best N planned grasps are replayed in MuJoCo physics (the server's default: 0). */
+    physics?: number;
   };
   diagnostics: {
     /** Delay after the last edit before re-analysis, in milliseconds (integer >= 0). */
@@ -58,6 +60,7 @@ export const DEFAULT_SETTINGS: GddlSettings = Object.freeze({
 const LIMITS = {
   samples: { min: 1, max: 100_000 },
   seed: { min: 0, max: Number.MAX_SAFE_INTEGER },
+  physics: { min: 0, max: 1000 },
   debounceMs: { min: 0, max: 10_000 },
   coneEdges: { min: 3, max: 64 },
 } as const;
@@ -199,6 +202,10 @@ function parsePlanner(get: SettingGetter, problems: string[]): Partial<GddlSetti
   const edges = get('plan.coneEdges');
   if (edges !== undefined && edges !== null) {
     out.coneEdges = parseInteger('plan.coneEdges', edges, 8, LIMITS.coneEdges, problems);
+  }
+  const physics = get('plan.physics');
+  if (physics !== undefined && physics !== null) {
+    out.physics = parseInteger('plan.physics', physics, 0, LIMITS.physics, problems);
   }
   const model = get('plan.contactModel');
   if (model !== undefined && model !== null && model !== '') {

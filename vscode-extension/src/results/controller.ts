@@ -40,6 +40,7 @@ export function planMessage(plan: PlanResult, path: string, message: string | nu
     failing: r.failing,
     choice: r.choice,
     contacts: r.contacts,
+    physics: r.physics,
   }));
   return { type: 'plan', path, title: s.specification, summary, message, rows, hasScene: plan.scene !== undefined };
 }

@@ -57,7 +57,7 @@ export function webviewHtml(o: HtmlOptions): string {
     <h2>Grasps</h2>
     <div id="grasps-box">
     <table id="grasps" aria-label="Grasps"><thead><tr>
-      <th>Rank</th><th>Passed</th><th>Score</th><th title="Ferrari–Canny epsilon (of EpsilonQuality, else of ForceClosure)">ε</th><th>Task scale</th><th>Failing criteria</th>
+      <th>Rank</th><th>Passed</th><th>Score</th><th title="Ferrari–Canny epsilon (of EpsilonQuality, else of ForceClosure)">ε</th><th>Task scale</th><th title="MuJoCo replay: gravity in six directions and the task wrenches">Physics</th><th>Failing criteria</th>
     </tr></thead><tbody></tbody></table>
     </div>
     <div id="details">

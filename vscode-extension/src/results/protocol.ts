@@ -19,6 +19,7 @@ export interface GraspRowView {
   failing: string[];
   choice: string;
   contacts: number;
+  physics: string;
 }
 
 export interface CriterionRowView {

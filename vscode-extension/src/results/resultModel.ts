@@ -6,6 +6,8 @@
  * Pure: no `vscode` import, so it is unit-tested under plain Node.
  */
 
+import { parsePhysics, physicsLabel, type PhysicsResult } from './physics';
+
 export const SCHEMA = 'gddl-plan/1';
 
 export type Vec3 = [number, number, number];
@@ -43,6 +45,8 @@ export interface GraspResult {
   joints: Record<string, number>;
   contacts: Contact[];
   criteria: CriterionResult[];
+  /** The physics replay's verdict, when the grasp was validated. */
+  physics?: PhysicsResult;
 }
 
 export type ShapeKind = 'box' | 'cylinder' | 'sphere' | 'cone' | 'mesh';
@@ -218,7 +222,7 @@ function criterion(v: Json, where: string): CriterionResult {
 function grasp(v: Json, where: string): GraspResult {
   const o = obj(v, where);
   const pose = obj(o.wrist_pose, `${where}.wrist_pose`);
-  return {
+  const g: GraspResult = {
     rank: int(o.rank, `${where}.rank`),
     score: num(o.score, `${where}.score`),
     passed: bool(o.passed, `${where}.passed`),
@@ -228,6 +232,8 @@ function grasp(v: Json, where: string): GraspResult {
     contacts: arr(o.contacts, `${where}.contacts`).map((c, i) => contact(c, `${where}.contacts[${i}]`)),
     criteria: arr(o.criteria, `${where}.criteria`).map((c, i) => criterion(c, `${where}.criteria[${i}]`)),
   };
+  if (o.physics !== undefined && o.physics !== null) g.physics = parsePhysics(o.physics, `${where}.physics`, fail);
+  return g;
 }
 
 function shape(o: Record<string, Json>, where: string): Shape {
@@ -342,6 +348,8 @@ export interface GraspRow {
   failing: string[];
   choice: string;
   contacts: number;
+  /** The physics verdict in words (`physicsLabel`), `—` when not replayed. */
+  physics: string;
 }
 
 export interface CriterionRow {
@@ -373,6 +381,7 @@ export function graspRows(plan: PlanResult): GraspRow[] {
     failing: g.criteria.filter((c) => !c.passed).map((c) => `${c.criterion} (${c.task})`),
     choice: g.choice,
     contacts: g.contacts.length,
+    physics: physicsLabel(g.physics),
   }));
 }
 

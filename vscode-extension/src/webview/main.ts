@@ -231,6 +231,7 @@ function showPlan(m: PlanMessage): void {
         cell(r.score, 'num'),
         cell(r.epsilon, 'num'),
         cell(r.taskScale, 'num'),
+        cell(r.physics, r.physics.startsWith('held') ? 'pass' : r.physics === '—' ? undefined : 'fail'),
         cell(r.failing.join(', ') || '—'),
       );
       tr.addEventListener('click', () => select(r.index));
@@ -241,7 +242,7 @@ function showPlan(m: PlanMessage): void {
   if (!m.rows.length) {
     const tr = el('tr');
     const td = cell('No grasps: no sampled approach reached the object.');
-    td.colSpan = 6;
+    td.colSpan = 7;
     tr.append(td);
     body.append(tr);
   }

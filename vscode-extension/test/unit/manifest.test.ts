@@ -44,14 +44,16 @@ describe('package.json', () => {
     const keys = [
       'server.command', 'server.pythonPath', 'trace.server', 'plan.samples', 'plan.seed', 'diagnostics.debounceMs', 'exclude',
     ];
-    const plannerKeys = ['plan.contactThreshold', 'plan.closingTolerance', 'plan.sweepStep', 'plan.coneEdges', 'plan.contactModel'];
+    const plannerKeys = ['plan.contactThreshold', 'plan.closingTolerance', 'plan.sweepStep', 'plan.coneEdges', 'plan.contactModel',
+      'plan.physics'];
     assert.deepEqual(Object.keys(props).sort(), [...keys, ...plannerKeys].map((k) => `gddl.${k}`).sort());
     for (const k of keys) {
       assert.deepEqual(props[`gddl.${k}`].default, lookup(DEFAULT_SETTINGS, k), `default of gddl.${k}`);
       assert.ok(props[`gddl.${k}`].description || props[`gddl.${k}`].markdownDescription, `gddl.${k} is documented`);
     }
     // the planner settings are unset by default (the server's defaults apply)
-    const planner = ['plan.contactThreshold', 'plan.closingTolerance', 'plan.sweepStep', 'plan.coneEdges', 'plan.contactModel'];
+    const planner = ['plan.contactThreshold', 'plan.closingTolerance', 'plan.sweepStep', 'plan.coneEdges', 'plan.contactModel',
+      'plan.physics'];
     for (const k of planner) {
       assert.ok(props[`gddl.${k}`], `gddl.${k} is declared`);
       assert.ok([null, ''].includes(props[`gddl.${k}`].default), `gddl.${k} defaults to unset`);

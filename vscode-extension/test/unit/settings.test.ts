@@ -230,6 +230,14 @@ describe('planner settings', () => {
     assert.deepEqual(problems, []);
   });
 
+  it('passes plan.physics (grasps replayed in MuJoCo) through, clamped to 0..1000', () => {
+    assert.deepEqual(readSettings(getterOf({ 'plan.physics': 3 })).settings.plan, { samples: 200, seed: 0, physics: 3 });
+    const { settings, problems } = readSettings(getterOf({ 'plan.physics': 5000 }));
+    assert.equal(settings.plan.physics, 1000);
+    assert.equal(problems.length, 1);
+    assert.match(problems[0], /plan\.physics/);
+  });
+
   it('refuses malformed planner settings with a reason', () => {
     const { settings, problems } = readSettings(
       getterOf({ 'plan.contactThreshold': '0.3', 'plan.closingTolerance': 5, 'plan.contactModel': 'sticky', 'plan.coneEdges': 1 }),

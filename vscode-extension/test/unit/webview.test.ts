@@ -56,9 +56,9 @@ describe('webview script', () => {
     assert.match(doc.getElementById('summary')!.textContent!, /1 of 2 grasps pass every criterion.*1 feasible grasp/);
     const grasps = rows('grasps');
     assert.equal(grasps.length, 2);
-    assert.deepEqual(cells(grasps[0]), ['1', '✓ yes', '2.5', '0.0812', '1.31', '—']);
+    assert.deepEqual(cells(grasps[0]), ['1', '✓ yes', '2.5', '0.0812', '1.31', '—', '—']);
     assert.equal(cells(grasps[1])[2], '−∞');
-    assert.match(cells(grasps[1])[5]!, /^ForceClosure \(spray_task\.carry\), EpsilonQuality/);
+    assert.match(cells(grasps[1])[6]!, /^ForceClosure \(spray_task\.carry\), EpsilonQuality/);
     assert.ok(grasps[0].classList.contains('selected'));
     assert.equal(rows('criteria').length, 5);
     assert.deepEqual(cells(rows('criteria')[1]), ['spray_task.carry', 'EpsilonQuality', '0.0812', '0.05', '✓ pass', '']);

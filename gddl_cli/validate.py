@@ -1,0 +1,95 @@
+"""`gddl validate RESULT.json PATH... [--top N] [--out FILE]`: replay the grasps of an
+existing result (schema gddl-plan/1, e.g. one a user edited) in MuJoCo.
+
+PATH... is the workspace the result was planned from (its specification is rebuilt from
+it).  Every grasp is replayed unless ``--top N`` limits it to the first N; the physics
+verdicts are written into RESULT.json (atomically) or into ``--out``, and printed.
+
+Exit codes: 0 when some replayed grasp holds, 1 when none does, 2 for a bad command
+line, an unreadable result or a specification that cannot be built.
+"""
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+from gddl_lang.analysis import analyze
+from gddl_lang.files import output_problem
+
+from planner.problem import ProblemError, build_problem
+from planner.result import read_json, write_json
+
+from .package_path import add_package_path_argument, package_path
+from .plan import _positive, physics_label
+
+
+def add_parser(subparsers) -> None:
+    p = subparsers.add_parser(
+        "validate", help="replay the grasps of a plan result in MuJoCo physics",
+        description="Replay the grasps of RESULT.json (gddl-plan/1) in MuJoCo: close the hand, apply "
+                    "gravity in six directions and each task's wrenches, and record whether the object "
+                    "stays held. Exit codes: 0 some grasp holds, 1 none does, 2 errors.")
+    p.add_argument("result", metavar="RESULT.json", help="a result written by `gddl plan --out`")
+    p.add_argument("paths", nargs="+", metavar="PATH", help="the .gddl files or folders it was planned from")
+    p.add_argument("--top", type=_positive, metavar="N", help="replay only the first N grasps")
+    p.add_argument("--out", help="write the validated result here instead of into RESULT.json")
+    add_package_path_argument(p)
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    try:
+        return _run(args)
+    except KeyboardInterrupt:
+        print("gddl validate: interrupted", file=sys.stderr)
+        return 2
+    except Exception as err:   # a bug of ours: a message, never a traceback
+        print(f"gddl validate: internal error: {type(err).__name__}: {err} (please report this)", file=sys.stderr)
+        return 2
+
+
+def _fail(message: str) -> int:
+    print(f"gddl validate: {message}", file=sys.stderr)
+    return 2
+
+
+def _run(args) -> int:
+    missing = [p for p in [args.result, *args.paths] if not Path(p).exists()]
+    if missing:
+        return _fail(f"no such file or folder: {', '.join(missing)}")
+    target = args.out or args.result
+    sources = {str(Path(p).resolve()) for p in args.paths if Path(p).is_file()}
+    problem = output_problem(target, sources)
+    if problem:
+        return _fail(f"cannot write {target}: {problem}")
+    try:
+        result = read_json(args.result)
+    except (OSError, UnicodeDecodeError) as err:
+        return _fail(f"cannot read {args.result}: {getattr(err, 'strerror', None) or err}")
+    except (json.JSONDecodeError, ValueError) as err:
+        return _fail(f"{args.result}: {err}")
+    analysis = analyze(args.paths, package_path=package_path(args))
+    built = build_problem(analysis, result.specification, args.paths)
+    if isinstance(built, ProblemError):
+        return _fail(f"{built.reason} (the specification of {args.result})")
+    if built.hand.qname != result.hand and built.hand.name != result.hand:
+        return _fail(f"{args.result} was planned with the hand '{result.hand}', the workspace has '{built.hand.qname}'")
+    from planner.physics.validate import validate_plan
+    count = args.top or len(result.grasps)
+    validated = validate_plan(built, result, count)
+    try:
+        write_json(target, validated)
+    except OSError as err:
+        return _fail(f"cannot write {target}: {err.strerror or err}")
+    replayed = validated.grasps[:count]
+    print(f"{validated.specification}: {len(replayed)} grasp(s) replayed in physics, "
+          f"{sum(bool(g.physics and g.physics.held) for g in replayed)} held")
+    for g in replayed:
+        reason = f" ({g.physics.reason})" if g.physics.reason else ""
+        worst = max(g.physics.tests, key=lambda t: t.displacement, default=None)
+        detail = f"; worst {worst.name}: {worst.displacement * 1000:.1f} mm, {worst.rotation * 57.29578:.1f} deg" \
+            if worst else ""
+        print(f"{g.rank:>4}  {physics_label(g):<16}{detail}{reason}")
+    print(f"wrote {target}")
+    return 0 if any(g.physics.held for g in replayed) else 1
