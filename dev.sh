@@ -38,12 +38,13 @@ case "${1:-}" in
   run)
     setup_python
     # The main job: plan grasps of the spray bottle with the Schunk SDH (thesis chapter 7):
-    # a ranked table, the JSON result and a picture of the best grasp in .gddl/results/.
+    # a ranked table, the JSON result and a picture of the best grasp in .gddl/results/;
+    # the best 3 grasps are replayed in MuJoCo physics (docs/planner.md §6).
     # (The workspace's one deliberate error, the gripper specification, does not concern
     # this specification; `gddl check examples/spray_bottle examples/hands` lists it.)
     mkdir -p .gddl/results
     .venv/bin/gddl plan examples/spray_bottle examples/hands --spec sdh_spray_with_spray_bottle \
-      --samples 60 --seed 0 --out .gddl/results/sdh_spray.json --render .gddl/results/sdh_spray.png
+      --samples 60 --seed 0 --physics 3 --out .gddl/results/sdh_spray.json --render .gddl/results/sdh_spray.png
     ;;
   test)
     setup_python

@@ -43,6 +43,8 @@ def add_parser(subparsers) -> None:
     p.add_argument("--render", help="draw the best grasp to this PNG file")
     p.add_argument("--physics", type=_positive, metavar="N",
                    help="replay the best N grasps in MuJoCo (gravity in six directions, task wrenches)")
+    p.add_argument("--physics-frames", metavar="PREFIX.png",
+                   help="draw the best grasp's physics replay to PREFIX-1-open.png, -2-closed.png, -3-<test>.png")
     add_settings_arguments(p)
     add_package_path_argument(p)
     p.set_defaults(func=run)
@@ -107,8 +109,9 @@ def _quiet_stdout() -> None:
 def _check_outputs(args) -> str | None:
     """Why --out/--render cannot be written (before planning), or None."""
     sources = {str(Path(p).resolve()) for p in args.paths if Path(p).is_file()}
-    targets = [(o, t) for o, t in (("--out", args.out), ("--render", args.render)) if t is not None]
-    if len(targets) == 2 and Path(args.out).resolve() == Path(args.render).resolve():
+    targets = [(o, t) for o, t in (("--out", args.out), ("--render", args.render),
+                                   ("--physics-frames", getattr(args, "physics_frames", None))) if t is not None]
+    if args.out and args.render and Path(args.out).resolve() == Path(args.render).resolve():
         return f"--out and --render name the same file {args.out}; give two files"
     for option, target in targets:
         problem = output_problem(target, sources)
@@ -152,15 +155,17 @@ def _plan(args) -> int:
     writers = [(args.out, "wrote", lambda: write_json(args.out, result))]
     if result.grasps:
         writers.append((args.render, "rendered", lambda: render(args.render, built, result.grasps[0])))
+        writers.append((args.physics_frames, "drew the physics replay of grasp 1 to",
+                        lambda: _frames(args.physics_frames, built, result)))
     for target, verb, write in writers:       # the files first: a closed stdout cannot lose them
         if not target:
             continue
         try:
-            write()
+            wrote = write()
         except OSError as err:
             print(f"gddl plan: cannot write {target}: {err.strerror or err}", file=sys.stderr)
             return 2
-        written.append(f"{verb} {target}")
+        written.append(f"{verb} {wrote or target}")
     args._verdict = verdict
     for note in built.notes:
         print(f"note: {note}")
@@ -169,6 +174,12 @@ def _plan(args) -> int:
         print(line)
     sys.stdout.flush()
     return verdict
+
+
+def _frames(prefix: str, problem: Problem, result: PlanResult) -> str:
+    """Draw the best grasp's replay (planner.physics.frames); the files, comma-separated."""
+    from planner.physics.frames import write_frames
+    return ", ".join(str(f) for f in write_frames(prefix, problem, result.grasps[0]))
 
 
 def _report_error(error: ProblemError) -> int:

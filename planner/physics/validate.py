@@ -70,7 +70,8 @@ def task_disturbances(problem: Problem, choice: ChoiceModel, wrist: np.ndarray) 
 
 def validate_grasp(problem: Problem, grasp: GraspResult, record=None) -> PhysicsResult:
     """The physics verdict on ``grasp`` (``planner.physics.replay`` gives the protocol).
-    ``record(phase, data)``, when given, sees the simulation every 20 steps."""
+    ``record(phase, model, data)``, when given, sees the simulation every 20 steps
+    (``model`` the ``GraspModel``)."""
     choice = _choice(problem, grasp)
     if choice is None:
         return PhysicsResult(ENGINE, False, reason=f"unknown subconfiguration choice '{grasp.choice}'")
@@ -81,6 +82,8 @@ def validate_grasp(problem: Problem, grasp: GraspResult, record=None) -> Physics
     except ModelError as error:
         return PhysicsResult(ENGINE, False, reason=str(error))
     start, target = start_and_target(problem, choice, grasp)
+    if record is not None:
+        seen, record = record, (lambda phase, data: seen(phase, gm, data))
     settled = replay.close_hand(gm, start, target, record)
     tests = []
     disturbances = [(f"gravity {name}", replay.GRAVITY * problem.object.mass * np.array(d + (0, 0, 0), dtype=float),

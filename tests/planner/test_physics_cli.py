@@ -1,0 +1,54 @@
+"""`gddl plan --physics N`, `--physics-frames` and `gddl validate`: outputs and exit codes."""
+from __future__ import annotations
+
+import json
+
+from gddl_cli.main import main
+
+from .workspace import workspace
+
+MUG = [str(p) for p in workspace("mug")]
+
+
+def test_plan_physics_validates_the_best_grasps_and_shows_a_physics_column(tmp_path, capsys):
+    out = tmp_path / "mug.json"
+    frames = tmp_path / "replay.png"
+    code = main(["plan", *MUG, "--spec", "gripper_carry_mug", "--samples", "8", "--physics", "2",
+                 "--out", str(out), "--physics-frames", str(frames)])
+    assert code == 0
+    text = capsys.readouterr().out
+    assert "physics" in text.splitlines()[next(i for i, l in enumerate(text.splitlines()) if l.startswith("rank"))]
+    grasps = json.loads(out.read_text())["grasps"]
+    assert [("physics" in g) for g in grasps[:3]] == [True, True, False]
+    assert grasps[0]["physics"]["held"] is True and grasps[0]["physics"]["engine"].startswith("mujoco ")
+    pngs = sorted(p.name for p in tmp_path.glob("replay-*.png"))
+    assert pngs[:2] == ["replay-1-open.png", "replay-2-closed.png"] and len(pngs) == 3
+    assert all((tmp_path / p).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in pngs)
+
+
+def test_validate_replays_an_edited_result_and_a_moved_hand_fails(tmp_path, capsys):
+    out = tmp_path / "mug.json"
+    assert main(["plan", *MUG, "--spec", "gripper_carry_mug", "--samples", "6", "--out", str(out)]) == 0
+    data = json.loads(out.read_text())
+    data["grasps"] = data["grasps"][:1]
+    data["grasps"][0]["wrist_pose"]["matrix"][2][3] += 0.3        # the user moved the hand 30 cm up
+    out.write_text(json.dumps(data))
+    capsys.readouterr()
+    assert main(["validate", str(out), *MUG]) == 1                # nothing holds
+    text = capsys.readouterr().out
+    assert "1 grasp(s) replayed in physics, 0 held" in text and "slips" in text
+    physics = json.loads(out.read_text())["grasps"][0]["physics"]
+    assert physics["held"] is False and len(physics["tests"]) >= 6
+
+
+def test_validate_errors_are_one_line_and_exit_two(tmp_path, capsys):
+    bad = tmp_path / "bad.json"
+    bad.write_text("{", encoding="utf-8")
+    assert main(["validate", str(bad), *MUG]) == 2
+    assert main(["validate", str(tmp_path / "missing.json"), *MUG]) == 2
+    other = tmp_path / "other.json"
+    other.write_text(json.dumps({"schema": "something/2"}), encoding="utf-8")
+    assert main(["validate", str(other), *MUG]) == 2
+    err = capsys.readouterr().err
+    assert err.count("gddl validate: ") == 3 and "Traceback" not in err
+    assert "not a gddl-plan/1 document" in err
