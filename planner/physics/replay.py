@@ -16,7 +16,8 @@ Protocol (docs/planner.md, "Physics validation"):
    on a fixed object, the replay on a free one, so a jaw that touches first centres it.
 3. **Verdict.** A test holds when the object's centre of mass moved at most
    ``HOLD_DISPLACEMENT`` (2 cm, DexGraspNet's threshold) and the object turned at most
-   ``HOLD_ROTATION`` (10°) relative to the hand, at every step of the test.  The grasp
+   ``HOLD_ROTATION`` (10°) relative to the hand, measured every ``CHECK_EVERY`` steps
+   (5 ms) of the test.  The grasp
    holds when every test holds.  A joint-activation task passes when, after the close,
    its joint moved in the task's direction by at least ``PUSH_FRACTION`` of its range
    towards that limit (``PUSH_UNLIMITED`` rad or m for a joint without limits).
@@ -44,6 +45,7 @@ HOLD_ROTATION = math.radians(10.0)
 PUSH_FRACTION = 0.10         # of the joint's range towards the required limit (docs: why 10 %)
 PUSH_UNLIMITED = 0.05        # rad or m, for a joint without limits
 GRAVITY = 9.81               # m/s^2
+CHECK_EVERY = 5              # steps (5 ms) between two measurements of the object's pose
 GRAVITY_DIRECTIONS = (("+x", (1, 0, 0)), ("-x", (-1, 0, 0)), ("+y", (0, 1, 0)),
                       ("-y", (0, -1, 0)), ("+z", (0, 0, 1)), ("-z", (0, 0, -1)))
 
@@ -62,14 +64,16 @@ def close_hand(gm: GraspModel, start: dict[str, float], target: dict[str, float]
     data.mocap_pos[0] = model.body_pos[gm.mocap_body]
     data.mocap_quat[0] = model.body_quat[gm.mocap_body]
     mujoco.mj_forward(model, data)
-    steps = int(round(CLOSE_TIME / model.opt.timestep))
-    for i in range(steps + int(round(SETTLE_TIME / model.opt.timestep))):
-        s = min(1.0, (i + 1) / steps)
-        for joint, act in gm.actuators.items():
-            q0 = start.get(joint, 0.0)
-            data.ctrl[act] = q0 + s * (target.get(joint, q0) - q0)
-        mujoco.mj_step(model, data)
-        if record is not None and i % 20 == 0:
+    steps = int(round(CLOSE_TIME / model.opt.timestep)) // CHECK_EVERY
+    acts = list(gm.actuators.items())
+    q0 = np.array([start.get(joint, 0.0) for joint, _ in acts])
+    q1 = np.array([target.get(joint, q) for (joint, _), q in zip(acts, q0)])
+    ids = np.array([act for _, act in acts], dtype=int)
+    for i in range(steps + int(round(SETTLE_TIME / model.opt.timestep)) // CHECK_EVERY):
+        if ids.size:     # the targets ramp in steps of CHECK_EVERY time steps
+            data.ctrl[ids] = q0 + min(1.0, (i + 1) / steps) * (q1 - q0)
+        mujoco.mj_step(model, data, CHECK_EVERY)
+        if record is not None and i % 4 == 0:
             record("close", data)
     return data
 
@@ -88,8 +92,8 @@ def _deviation(ref: tuple[np.ndarray, np.ndarray], now: tuple[np.ndarray, np.nda
 
 def disturb(gm: GraspModel, settled: mujoco.MjData, wrench: np.ndarray, per_body: bool,
             record: Recorder | None = None, name: str = "") -> tuple[float, float, bool]:
-    """The largest displacement (m) and rotation (rad) of the object during one test,
-    and whether the simulation stayed finite.
+    """The largest displacement (m) and rotation (rad) of the object during one test
+    (sampled every ``CHECK_EVERY`` steps), and whether the simulation stayed finite.
 
     ``wrench`` (6,): force (N) and torque (N.m, about the object's centre of mass), world
     frame.  ``per_body``: the force is an acceleration field (gravity): each object body
@@ -101,23 +105,22 @@ def disturb(gm: GraspModel, settled: mujoco.MjData, wrench: np.ndarray, per_body
     ref = object_pose(gm, data)
     masses = {b: float(model.body_mass[b]) for b in gm.object_bodies}
     total = sum(masses.values()) or 1.0
+    data.xfrc_applied[:] = 0.0          # MuJoCo keeps applied forces from step to step
+    if per_body:
+        for b, mass in masses.items():
+            data.xfrc_applied[b, :3] = wrench[:3] * mass / total
+    else:   # at the root body's centre of mass: the torque carries the lever arm
+        lever = data.subtree_com[gm.object_root] - data.xipos[gm.object_root]
+        data.xfrc_applied[gm.object_root, :3] = wrench[:3]
+        data.xfrc_applied[gm.object_root, 3:] = wrench[3:] + np.cross(lever, wrench[:3])
     worst = (0.0, 0.0)
-    for i in range(int(round(TEST_TIME / model.opt.timestep))):
-        data.xfrc_applied[:] = 0.0
-        if per_body:
-            for b, mass in masses.items():
-                data.xfrc_applied[b, :3] = wrench[:3] * mass / total
-        else:   # at the root body's centre of mass: the torque carries the lever arm
-            com = data.subtree_com[gm.object_root]
-            lever = com - data.xipos[gm.object_root]
-            data.xfrc_applied[gm.object_root, :3] = wrench[:3]
-            data.xfrc_applied[gm.object_root, 3:] = wrench[3:] + np.cross(lever, wrench[:3])
-        mujoco.mj_step(model, data)
-        if not np.all(np.isfinite(data.qpos)) or data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number:
+    for i in range(int(round(TEST_TIME / model.opt.timestep)) // CHECK_EVERY):
+        mujoco.mj_step(model, data, CHECK_EVERY)
+        if not np.isfinite(data.qpos).all() or data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number:
             return math.inf, math.inf, False
         now = _deviation(ref, object_pose(gm, data))
         worst = (max(worst[0], now[0]), max(worst[1], now[1]))
-        if record is not None and i % 20 == 0:
+        if record is not None and i % 4 == 0:
             record(name, data)
     return worst[0], worst[1], True
 
