@@ -32,6 +32,7 @@ def main() -> None:
     ap.add_argument("--top", type=int, default=0, help="replay only the best K grasps (0: all)")
     args = ap.parse_args()
     cells = {(a, b): 0 for a in (True, False) for b in (True, False)}
+    per_example = {}
     print(f"{'example':<14}{'candidates':>11}{'plan s/cand':>13}{'grasps':>8}{'physics s/grasp':>17}"
           f"{'ratio':>8}{'held top 5':>12}{'push ok':>9}")
     for folder, spec in EXAMPLES:
@@ -45,16 +46,20 @@ def main() -> None:
         t0 = time.perf_counter()
         verdicts = [validate_grasp(problem, g) for g in grasps]
         per_grasp = (time.perf_counter() - t0) / max(len(grasps), 1)
+        mine = {key: 0 for key in cells}
         for g, v in zip(grasps, verdicts):
             cells[(force_closure(g), v.held)] += 1
+            mine[(force_closure(g), v.held)] += 1
+        per_example[folder] = mine
         pushes = [v.joint_push for v in verdicts[:5] if v.joint_push is not None]
         print(f"{folder:<14}{result.candidates:>11}{per_candidate:>13.3f}{len(grasps):>8}{per_grasp:>17.3f}"
               f"{per_grasp / per_candidate:>8.1f}{sum(v.held for v in verdicts[:5]):>10}/5"
               f"{(str(sum(p.direction_ok for p in pushes)) + '/' + str(len(pushes))) if pushes else '-':>9}")
     print("\nanalytic force closure vs physics hold (all replayed grasps)")
-    print(f"{'':<22}{'held':>8}{'not held':>10}")
+    print(f"{'':<22}{'held':>8}{'not held':>10}   per example (held / not held)")
     for fc in (True, False):
-        print(f"{'force closure' if fc else 'no force closure':<22}{cells[(fc, True)]:>8}{cells[(fc, False)]:>10}")
+        detail = ", ".join(f"{name} {c[(fc, True)]}/{c[(fc, False)]}" for name, c in per_example.items())
+        print(f"{'force closure' if fc else 'no force closure':<22}{cells[(fc, True)]:>8}{cells[(fc, False)]:>10}   {detail}")
 
 
 if __name__ == "__main__":

@@ -10,9 +10,10 @@ Built with MuJoCo's ``MjSpec`` from the same URDF files the planner analysed:
 * **Hand**: its URDF attached under a *mocap* body at the grasp's wrist pose (the hand's
   root link in the object frame): the wrist is held kinematically, as an arm would.
   One position actuator per actuated (non-mimic) joint with force limit = the URDF
-  ``effort`` (``DEFAULT_EFFORT`` when absent) and stiffness ``effort / SATURATION_ERROR``,
-  so the actuator pushes with its full effort once the joint lags its target by more
-  than ``SATURATION_ERROR``.  Mimic joints become joint equality constraints (MuJoCo's
+  ``effort`` (``DEFAULT_EFFORT`` when absent), stiffness ``effort / SATURATION_ERROR``
+  (so it pushes with its full effort once the joint lags its target by 0.01 rad or
+  1 mm: a finger blocked by the object squeezes with its rated effort) and critical
+  damping.  Mimic joints become joint equality constraints (MuJoCo's
   URDF importer does this).  Every hand joint gets ``HAND_DAMPING`` for a stable close.
 * **Contacts**: only hand-object pairs collide (``contype``/``conaffinity``).  The
   object's geoms carry the contact parameters (``priority`` 1, so MuJoCo uses them for
@@ -39,7 +40,9 @@ from gddl_lang import model as m
 
 ENGINE = f"mujoco {mujoco.__version__}"
 DEFAULT_EFFORT = 5.0          # N.m (revolute) or N (prismatic) when the URDF has no effort
-SATURATION_ERROR = 0.05       # rad or m: the actuator gives its full effort beyond this lag
+# rad (revolute) or m (prismatic): the actuator gives its full effort beyond this lag, so
+# a finger blocked by the object before its close value squeezes with its URDF effort.
+SATURATION_ERROR = {"revolute": 0.01, "continuous": 0.01, "prismatic": 0.001}
 HAND_DAMPING = 0.05           # N.m.s/rad (N.s/m) on every hand joint
 TIMESTEP = 0.001              # s
 IMPRATIO = 10.0               # frictional-to-normal constraint impedance ratio
@@ -139,13 +142,14 @@ def build_model(object_robot: m.UrdfRobot, hand_robot: m.UrdfRobot, wrist_pose: 
         effort = efforts.get(j.name, DEFAULT_EFFORT)
         act = scene.add_actuator(name=f"act/{j.name}", target=f"hand/{j.name}",
                                  trntype=mujoco.mjtTrn.mjTRN_JOINT)
-        act.set_to_position(kp=effort / SATURATION_ERROR)
+        act.set_to_position(kp=effort / SATURATION_ERROR[j.joint_type])
         act.forcelimited = True
         act.forcerange = [-effort, effort]
     try:
         model = scene.compile()
     except Exception as error:     # MuJoCo raises ValueError with its compiler message
         raise ModelError(f"MuJoCo cannot compile the grasp: {error}") from None
+    _damp_actuators(model)
     name = lambda kind, i: mujoco.mj_id2name(model, kind, i)   # noqa: E731
     joints = {name(mujoco.mjtObj.mjOBJ_JOINT, i): int(model.jnt_qposadr[i]) for i in range(model.njnt)}
     hand_joints = {n[5:]: a for n, a in joints.items() if n.startswith("hand/")}
@@ -157,6 +161,16 @@ def build_model(object_robot: m.UrdfRobot, hand_robot: m.UrdfRobot, wrist_pose: 
     actuators = {name(mujoco.mjtObj.mjOBJ_ACTUATOR, i)[4:]: i for i in range(model.nu)}
     return GraspModel(model, actuators, hand_joints, object_joints, bodies, root,
                       joints["obj/object_free"], mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "wrist"))
+
+
+def _damp_actuators(model: mujoco.MjModel) -> None:
+    """Critical damping for each position servo: kv = 2 sqrt(kp M), M the joint's
+    diagonal inertia at qpos0 (the implicit integrator takes kv implicitly, so stiff
+    servos stay stable at the time step)."""
+    for i in range(model.nu):
+        dof = model.jnt_dofadr[model.actuator_trnid[i, 0]]
+        kp = float(model.actuator_gainprm[i, 0])
+        model.actuator_biasprm[i, 2] = -2.0 * math.sqrt(kp * float(model.dof_M0[dof]))
 
 
 def _robot_spec(robot: m.UrdfRobot) -> mujoco.MjSpec:

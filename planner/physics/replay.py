@@ -15,7 +15,7 @@ Protocol (docs/planner.md, "Physics validation"):
    How far the object moved while the hand closed is not judged: the planner closes
    on a fixed object, the replay on a free one, so a jaw that touches first centres it.
 3. **Verdict.** A test holds when the object's centre of mass moved at most
-   ``HOLD_DISPLACEMENT`` (2 cm, DexGraspNet's threshold) and the object turned at most
+   ``HOLD_DISPLACEMENT`` (2 cm) and the object turned at most
    ``HOLD_ROTATION`` (10°) relative to the hand, measured every ``CHECK_EVERY`` steps
    (5 ms) of the test.  The grasp
    holds when every test holds.  A joint-activation task passes when, after the close,
