@@ -52,3 +52,27 @@ def test_validate_errors_are_one_line_and_exit_two(tmp_path, capsys):
     err = capsys.readouterr().err
     assert err.count("gddl validate: ") == 3 and "Traceback" not in err
     assert "not a gddl-plan/1 document" in err
+
+
+def test_the_editor_job_replays_the_best_grasps_when_asked(tmp_path, capsys):
+    """`physics` in the job request (the server's gddl.plan.physics): the result, the
+    report and the summary carry the physics verdicts."""
+    import shutil
+
+    from planner.job import run as run_job
+
+    from .workspace import EXAMPLES
+    for name in ("mug", "hands"):
+        shutil.copytree(EXAMPLES / name, tmp_path / name)
+    out, report = tmp_path / ".gddl" / "mug.json", tmp_path / ".gddl" / "mug.md"
+    request = {"roots": [str(tmp_path)], "spec": "mug.gripper_carry_mug", "samples": 4, "physics": 1,
+               "out": str(out), "report": str(report)}
+    assert run_job(request) == 0
+    events = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
+    done = events[-1]
+    assert done["event"] == "done"
+    assert done["summary"]["physics_validated"] == 1 and done["summary"]["physics_held"] == 1
+    grasps = json.loads(out.read_text())["grasps"]
+    assert grasps[0]["physics"]["held"] is True and all("physics" not in g for g in grasps[1:])
+    text = report.read_text()
+    assert "| physics |" in text and "### Physics (mujoco " in text and "gravity -z" in text
