@@ -6,7 +6,8 @@ name, "samples": N, "seed": S, "physics": K (optional: replay the best K grasps 
 are the workspace's files exactly as the language server has them (its exclusions
 applied; without `files`, every file under `roots` that `.gddlignore` keeps), overlays
 are the editor's unsaved texts. The job prints one JSON event per line on stdout:
-`{"event": "begin", "total": N}`, `{"event": "progress", "done": d, "total": N}`, and
+`{"event": "begin", "total": N}`, `{"event": "progress", "done": d, "total": N}` (with
+`"phase": "physics"` once the physics replay starts), and
 last one of `{"event": "done", "result": path, "report": path, "summary": {...}}`,
 `{"event": "refused", "message": ..., "diagnostics": [...]}` (the specification has
 errors), `{"event": "failed", "message": ...}`. Cancel it by killing its process group.

@@ -213,8 +213,10 @@ async def _execute(server, run: Run, token, request: dict) -> dict | None:
             last = event
             if event.get("event") == "progress" and token:
                 total = max(int(event.get("total") or 1), 1)
+                message = ("replaying the best grasps in physics" if event.get("phase") == "physics"
+                           else f"{event['done']} of {total} candidates simulated")
                 server.work_done_progress.report(token, lsp.WorkDoneProgressReport(
-                    message=f"{event['done']} of {total} candidates simulated",
+                    message=message,
                     percentage=int(100 * int(event["done"]) / total)))
         await run.process.wait()
         return last
