@@ -75,6 +75,9 @@ def validate_grasp(problem: Problem, grasp: GraspResult, record=None) -> Physics
     choice = _choice(problem, grasp)
     if choice is None:
         return PhysicsResult(ENGINE, False, reason=f"unknown subconfiguration choice '{grasp.choice}'")
+    if not problem.object.mass > 0:     # MuJoCo would invent one from the geometry
+        return PhysicsResult(ENGINE, False, reason=f"the URDF of '{problem.object.name}' gives the object "
+                             "no mass (<inertial>): its weight cannot be simulated")
     obj_robot, hand_robot = robots(problem)
     try:
         gm = build_model(obj_robot, hand_robot, grasp.wrist_pose, dict(problem.object.friction), problem.mu,

@@ -126,3 +126,24 @@ def test_an_unknown_choice_is_a_reason_not_an_exception():
     (-1.0, 1.0, 0.0, -1, 0.1)])
 def test_push_threshold(lower, upper, q0, direction, expected):
     assert replay.push_threshold(lower, upper, q0, direction) == pytest.approx(expected)
+
+
+def test_an_object_without_mass_is_not_replayed_and_says_why(tmp_path):
+    """MuJoCo would give a body without <inertial> a mass from its geometry: the replay
+    refuses instead of weighing an invented mass."""
+    import re
+    import shutil
+
+    from gddl_lang.analysis import analyze
+    from planner.problem import build_problem
+
+    from .workspace import EXAMPLES
+    for name in ("mug", "hands"):
+        shutil.copytree(EXAMPLES / name, tmp_path / name)
+    urdf = tmp_path / "mug" / "urdf" / "mug.urdf"
+    urdf.write_text(re.sub(r"<inertial>.*?</inertial>", "", urdf.read_text(), flags=re.S))
+    roots = [tmp_path / "mug", tmp_path / "hands"]
+    problem = build_problem(analyze(roots), "gripper_carry_mug", roots)
+    grasp = planned(*MUG, 20).grasps[0]
+    physics = validate_grasp(problem, grasp)
+    assert not physics.held and physics.tests == () and "no mass" in physics.reason
