@@ -209,13 +209,13 @@ def print_table(result: PlanResult, rows: int = TABLE_ROWS) -> None:
         return
     physics = any(g.physics is not None for g in result.grasps)
     print(f"{'rank':>4}  {'pass':<4}  {'score':>7}  {'epsilon':>8}  {'contacts':>8}  "
-          f"{'wrist x, y, z (m)':<26}  " + (f"{'physics':<12}  " if physics else "") + "failed criteria")
+          f"{'wrist x, y, z (m)':<26}  " + (f"{'physics':<14}  " if physics else "") + "failed criteria")
     for g in result.grasps[:rows]:
         failed = [f"{c.task.rsplit('.', 1)[-1]}.{c.criterion}" for c in g.criteria if not c.passed]
         x, y, z = g.wrist_pose[:3, 3]
         print(f"{g.rank:>4}  {'yes' if g.passed else 'no':<4}  {g.score:>7.4f}  {_epsilon(g):>8.4f}  "
               f"{len(g.contacts):>8}  {f'{x:+.4f}, {y:+.4f}, {z:+.4f}':<26}  "
-              + (f"{physics_label(g):<12}  " if physics else "") + f"{', '.join(failed) or '-'}")
+              + (f"{physics_label(g):<14}  " if physics else "") + f"{', '.join(failed) or '-'}")
     if len(result.grasps) > rows:
         print(f"... {len(result.grasps) - rows} more (see --out)")
     best = result.grasps[0]
