@@ -10,9 +10,9 @@ import os
 import sys
 from typing import Sequence
 
-from . import batch, check, format as format_, plan
+from . import batch, check, format as format_, plan, validate
 
-SUBCOMMANDS = (check, format_, plan, batch)
+SUBCOMMANDS = (check, format_, plan, validate, batch)
 
 
 def build_parser() -> argparse.ArgumentParser:

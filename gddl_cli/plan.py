@@ -1,6 +1,6 @@
 """`gddl plan PATH... --spec NAME [--samples N] [--seed S] [--workers K | --scheduler ADDRESS]
-[--out result.json] [--render grasp.png] [--quiet]`: plan grasps for a GraspSpecification
-and print them ranked (progress on stderr, gddl_cli.progress).
+[--out result.json] [--render grasp.png] [--physics N] [--quiet]`: plan grasps for a
+GraspSpecification and print them ranked (progress on stderr, gddl_cli.progress).
 
 Exit codes: 0 when some grasp passes every criterion, 1 when none does, 2 when the
 specification has errors (printed as diagnostics), cannot be planned, or the command
@@ -47,6 +47,10 @@ def add_parser(subparsers) -> None:
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
     p.add_argument("--out", help="write the ranked grasps as JSON (schema gddl-plan/1)")
     p.add_argument("--render", help="draw the best grasp to this PNG file")
+    p.add_argument("--physics", type=_positive, metavar="N",
+                   help="replay the best N grasps in MuJoCo (gravity in six directions, task wrenches)")
+    p.add_argument("--physics-frames", metavar="PREFIX.png",
+                   help="draw the best grasp's physics replay to PREFIX-1-open.png, -2-closed.png, -3-<test>.png")
     add_settings_arguments(p)
     add_package_path_argument(p)
     p.set_defaults(func=run)
@@ -111,8 +115,9 @@ def _quiet_stdout() -> None:
 def _check_outputs(args) -> str | None:
     """Why --out/--render cannot be written (before planning), or None."""
     sources = {str(Path(p).resolve()) for p in args.paths if Path(p).is_file()}
-    targets = [(o, t) for o, t in (("--out", args.out), ("--render", args.render)) if t is not None]
-    if len(targets) == 2 and Path(args.out).resolve() == Path(args.render).resolve():
+    targets = [(o, t) for o, t in (("--out", args.out), ("--render", args.render),
+                                   ("--physics-frames", getattr(args, "physics_frames", None))) if t is not None]
+    if args.out and args.render and Path(args.out).resolve() == Path(args.render).resolve():
         return f"--out and --render name the same file {args.out}; give two files"
     for option, target in targets:
         problem = output_problem(target, sources)
@@ -158,20 +163,25 @@ def _plan(args) -> int:
     except ClusterError as error:
         print(f"gddl plan: {error}", file=sys.stderr)
         return 2
+    if args.physics:
+        from planner.physics.validate import validate_plan
+        result = validate_plan(built, result, args.physics)
     verdict = 0 if any(g.passed for g in result.grasps) else 1
     written = []
     writers = [(args.out, "wrote", lambda: write_json(args.out, result))]
     if result.grasps:
         writers.append((args.render, "rendered", lambda: render(args.render, built, result.grasps[0])))
+        writers.append((args.physics_frames, "drew the physics replay of grasp 1 to",
+                        lambda: _frames(args.physics_frames, built, result)))
     for target, verb, write in writers:       # the files first: a closed stdout cannot lose them
         if not target:
             continue
         try:
-            write()
+            wrote = write()
         except OSError as err:
             print(f"gddl plan: cannot write {target}: {err.strerror or err}", file=sys.stderr)
             return 2
-        written.append(f"{verb} {target}")
+        written.append(f"{verb} {wrote or target}")
     args._verdict = verdict
     for note in built.notes:
         print(f"note: {note}")
@@ -188,6 +198,12 @@ def _plan_on_cluster(args, problem: Problem, settings: Settings, progress) -> Pl
     from planner.batch.runner import plan_one
     with open_cluster(args.scheduler) as engine:
         return plan_one(engine, problem, args.samples, args.seed, settings, progress)
+
+
+def _frames(prefix: str, problem: Problem, result: PlanResult) -> str:
+    """Draw the best grasp's replay (planner.physics.frames); the files, comma-separated."""
+    from planner.physics.frames import write_frames
+    return ", ".join(str(f) for f in write_frames(prefix, problem, result.grasps[0]))
 
 
 def _report_error(error: ProblemError) -> int:
@@ -215,18 +231,31 @@ def print_table(result: PlanResult, rows: int = TABLE_ROWS) -> None:
         print("failed criteria: " + ", ".join(f"{name} {n}" for name, n in failed.items()))
     if not result.grasps:
         return
+    physics = any(g.physics is not None for g in result.grasps)
     print(f"{'rank':>4}  {'pass':<4}  {'score':>7}  {'epsilon':>8}  {'contacts':>8}  "
-          f"{'wrist x, y, z (m)':<26}  failed criteria")
+          f"{'wrist x, y, z (m)':<26}  " + (f"{'physics':<14}  " if physics else "") + "failed criteria")
     for g in result.grasps[:rows]:
         failed = [f"{c.task.rsplit('.', 1)[-1]}.{c.criterion}" for c in g.criteria if not c.passed]
         x, y, z = g.wrist_pose[:3, 3]
         print(f"{g.rank:>4}  {'yes' if g.passed else 'no':<4}  {g.score:>7.4f}  {_epsilon(g):>8.4f}  "
-              f"{len(g.contacts):>8}  {f'{x:+.4f}, {y:+.4f}, {z:+.4f}':<26}  {', '.join(failed) or '-'}")
+              f"{len(g.contacts):>8}  {f'{x:+.4f}, {y:+.4f}, {z:+.4f}':<26}  "
+              + (f"{physics_label(g):<14}  " if physics else "") + f"{', '.join(failed) or '-'}")
     if len(result.grasps) > rows:
         print(f"... {len(result.grasps) - rows} more (see --out)")
     best = result.grasps[0]
     print(f"best: {best.choice}; contacts: "
           + ", ".join(f"{c.hand_link} on {c.object_link}" for c in best.contacts))
+
+
+def physics_label(g: GraspResult) -> str:
+    """``held``, ``slips`` or ``error``, plus the joint push (``push ok``/``no push``); ``-`` untested."""
+    p = g.physics
+    if p is None:
+        return "-"
+    label = "error" if p.reason else ("held" if p.held else "slips")
+    if p.joint_push is not None:
+        label += ", push ok" if p.joint_push.direction_ok else ", no push"
+    return label
 
 
 def _model(result: PlanResult) -> str:

@@ -170,7 +170,8 @@ async def run_plan(server, arg) -> dict:
         done = await _execute(server, run, token if progress else None, {
             "roots": server.roots or [str(Path(path).parent)], "files": _files(server),
             "overlays": _overlays(server), "spec": spec.qname,
-            "samples": samples, "seed": seed, "out": str(out), "report": str(report),
+            "samples": samples, "seed": seed, "physics": server.settings.physics,
+            "out": str(out), "report": str(report),
             "settings": dict(server.settings.planner), "package_path": list(server.package_path())})
     finally:
         server.plans.pop(spec.qname, None)
@@ -212,8 +213,10 @@ async def _execute(server, run: Run, token, request: dict) -> dict | None:
             last = event
             if event.get("event") == "progress" and token:
                 total = max(int(event.get("total") or 1), 1)
+                message = ("replaying the best grasps in physics" if event.get("phase") == "physics"
+                           else f"{event['done']} of {total} candidates simulated")
                 server.work_done_progress.report(token, lsp.WorkDoneProgressReport(
-                    message=f"{event['done']} of {total} candidates simulated",
+                    message=message,
                     percentage=int(100 * int(event["done"]) / total)))
         await run.process.wait()
         return last
