@@ -166,6 +166,28 @@ def sample_jobs(problem: Problem, samples: int, seed: int) -> list[_Job]:
     return jobs
 
 
+def run_jobs(problem: Problem, settings: Settings, jobs: Sequence[_Job]
+             ) -> tuple[list[tuple[int, GraspResult]], list[SampleFailure], dict[str, float]]:
+    """Simulate and evaluate ``jobs`` (from ``sample_jobs``) of ``problem`` in this process,
+    e.g. one chunk of a plan in a distributed task.
+
+    Returns ``(graded, failures, stats)``: ``graded`` the (sample index, unranked grasp)
+    pairs of the candidates, ``failures`` the samples without one, ``stats`` the timings
+    and counts of this chunk (``kinematics``, ``collision``, ``hull``, ``simulate``,
+    ``evaluate`` in seconds; ``queries``, ``objects``).  ``rank`` orders the pooled grasps
+    of every chunk; the result is that of ``plan`` with the same samples and seed."""
+    runner = _Runner(problem, settings, settings.cone_edges)
+    graded: list[tuple[int, GraspResult]] = []
+    failures: list[SampleFailure] = []
+    for job in jobs:
+        grasp = runner.run(job)
+        if isinstance(grasp, SampleFailure):
+            failures.append(grasp)
+        else:
+            graded.append((job.index, grasp))
+    return graded, failures, runner.totals()
+
+
 def rank(graded: Sequence[tuple[int, GraspResult]]) -> tuple[GraspResult, ...]:
     """Grasps ordered best first (passed, score, sample index) with ranks 1..n."""
     ordered = sorted(graded, key=lambda item: (not item[1].passed, -item[1].score, item[0]))

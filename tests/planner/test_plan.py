@@ -8,7 +8,8 @@ import shutil
 import pytest
 
 from gddl_lang.cli import main
-from planner.plan import PlanCancelled, PlanError, plan
+from planner.plan import PlanCancelled, PlanError, plan, rank, run_jobs, sample_jobs
+from planner.settings import Settings
 from planner.result import read_json, write_json
 
 from .workspace import SPRAY_SPEC, analysis_of, problem_of, spray_problem, spray_workspace
@@ -58,6 +59,23 @@ def test_same_seed_same_plan_with_workers(spray_plan):
     assert [g.score for g in parallel.grasps] == [g.score for g in spray_plan.grasps]
     other = plan(analysis_of("spray_bottle"), SPRAY_SPEC, samples=4, seed=SEED + 1, problem=spray_problem())
     assert other.grasps[0].wrist_pose.tolist() not in [g.wrist_pose.tolist() for g in spray_plan.grasps]
+
+
+def test_run_jobs_in_chunks_gives_the_plan(spray_plan):
+    """Chunks of sample jobs run apart (as distributed tasks do) and ranked together give
+    the plan's grasps; the failures and counts add up."""
+    problem = spray_problem()
+    jobs = sample_jobs(problem, SAMPLES, SEED)
+    graded, failures, queries = [], [], 0.0
+    for chunk in (jobs[:5], jobs[5:]):
+        g, f, stats = run_jobs(problem, Settings(), chunk)
+        graded += g
+        failures += f
+        queries += stats["queries"]
+    assert [g.wrist_pose.tolist() for g in rank(graded)] == [g.wrist_pose.tolist() for g in spray_plan.grasps]
+    assert [g.score for g in rank(graded)] == [g.score for g in spray_plan.grasps]
+    assert sorted(f.sample for f in failures) == [f.sample for f in spray_plan.failures]
+    assert len(graded) + len(failures) == SAMPLES and queries == spray_plan.timings["queries"]
 
 
 def test_progress_and_cancellation():
