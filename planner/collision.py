@@ -72,6 +72,13 @@ class Geometry:
     def is_mesh(self) -> bool:
         return self.kind == "mesh"
 
+    def __reduce__(self):
+        # FCL geometry does not pickle: a copy (e.g. for a spawned worker) is built again
+        # from the kind and dimensions, or the mesh's vertices and faces.
+        if self.is_mesh:
+            return mesh, (self._vertices, self._faces)
+        return _PRIMITIVES[self.kind], tuple(self.dimensions)
+
 
 @dataclass(frozen=True, eq=False)
 class CollisionObject:
@@ -80,6 +87,9 @@ class CollisionObject:
     geometry: Geometry
     pose: np.ndarray = field(repr=False)
     _fcl: fcl.CollisionObject = field(repr=False)
+
+    def __reduce__(self):
+        return collision_object, (self.geometry, self.pose)
 
 
 @dataclass(frozen=True, eq=False)
@@ -136,6 +146,13 @@ def cone(radius: float, length: float) -> Geometry:
     z = +length/2, metres."""
     r, length_ = _positive((radius, length), 2, "cone radius and length")
     return Geometry("cone", (r, length_), fcl.Cone(r, length_))
+
+
+def _box(x: float, y: float, z: float) -> Geometry:
+    return box((x, y, z))
+
+
+_PRIMITIVES = {"box": _box, "sphere": sphere, "cylinder": cylinder, "cone": cone}
 
 
 def mesh(vertices: np.ndarray, faces: np.ndarray) -> Geometry:

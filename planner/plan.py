@@ -12,8 +12,8 @@ simulate each, evaluate every criterion, rank.
   becomes a ``GraspResult``.  Ranking: grasps that pass every criterion first, then by
   score (``planner.criteria``), then by sample index; rank 1 is the best.
 * **Workers.**  ``workers > 1`` runs chunks of samples in a ``multiprocessing`` pool.
-  Each worker rebuilds the problem from the analysed files' texts (so unsaved editor
-  buffers count) unless it inherited it (fork); the pool is spawn-safe.
+  Each worker gets the built problem: inherited (fork) or pickled (spawn, forkserver);
+  no worker analyses the workspace again.
 * **Progress and cancellation.**  ``progress(done, total)`` is called after every
   simulated sample (serial) or finished chunk (workers); ``cancel()`` is polled as
   often, and when it returns True the pool is terminated and ``PlanCancelled`` is
@@ -26,7 +26,6 @@ simulate each, evaluate every criterion, rank.
 from __future__ import annotations
 
 import multiprocessing
-import os
 import time
 from dataclasses import dataclass, replace
 from typing import Callable, Sequence
@@ -124,13 +123,11 @@ def plan(analysis, spec_name: str, samples: int = 100, seed: int = 0, workers: i
                 progress(done, len(jobs))
         _add(totals, runner.totals())
         return result()
-    texts = {path: fs.text for path, fs in analysis.files.items() if not path.endswith("stdlib/units.gddl")}
     chunks = [jobs[i:i + CHUNK] for i in range(0, len(jobs), CHUNK)]
     ctx = multiprocessing.get_context(context)
-    global _INHERITED
-    _INHERITED = (problem.specification, problem)       # fork: the workers reuse it
-    pool = ctx.Pool(min(workers, len(chunks)), initializer=_init_worker,
-                    initargs=(texts, problem.specification, settings, edges))
+    # The built problem goes to the workers: inherited when forked, pickled when spawned
+    # (Problem.__reduce__); a worker never analyses the workspace again.
+    pool = ctx.Pool(min(workers, len(chunks)), initializer=_init_worker, initargs=(problem, settings, edges))
     try:
         for grasps, failed, stats, count in pool.imap_unordered(_run_chunk, chunks):
             graded.extend(grasps)
@@ -148,7 +145,6 @@ def plan(analysis, spec_name: str, samples: int = 100, seed: int = 0, workers: i
         raise
     finally:
         pool.join()
-        _INHERITED = None
     return result()
 
 
@@ -256,21 +252,11 @@ def _add(totals: dict[str, float], more: dict[str, float]) -> None:
 
 # ---- worker processes ----------------------------------------------------------------
 
-_INHERITED: tuple[str, Problem] | None = None
 _WORKER: _Runner | None = None
 
 
-def _init_worker(texts: dict[str, str], spec_name: str, settings: Settings, edges: int) -> None:
+def _init_worker(problem: Problem, settings: Settings, edges: int) -> None:
     global _WORKER
-    if _INHERITED is not None and _INHERITED[0] == spec_name:
-        problem = _INHERITED[1]
-    else:
-        from gddl_lang.analysis import analyze
-        analysis = analyze([], overlays=texts)
-        built = build_problem(analysis, spec_name)
-        if isinstance(built, ProblemError):
-            raise RuntimeError(f"worker {os.getpid()} cannot rebuild the problem: {built.reason}")
-        problem = built
     _WORKER = _Runner(problem, settings, edges)
 
 

@@ -29,6 +29,7 @@ base frame.  ``build_problem`` never raises on user input: it returns a
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 from dataclasses import dataclass, field
@@ -204,8 +205,9 @@ class ChoiceModel:
 @dataclass(frozen=True, eq=False)
 class Problem:
     """Everything the planner needs for one specification.  ``roots`` and
-    ``specification`` rebuild it (``rebuild``); it holds FCL objects, so it is not
-    pickled to worker processes."""
+    ``specification`` rebuild it (``rebuild``).  It pickles (to worker processes,
+    whatever their start method): FCL objects are built again from their geometry,
+    and the analysis travels as ``portable_analysis``, so a worker never analyses."""
 
     specification: str
     roots: tuple[str, ...]
@@ -218,6 +220,30 @@ class Problem:
     notes: tuple[str, ...] = ()
     contact_model: str | None = None        # the hand's: frictionless, point or soft; None = unstated
     contact_radius: float = DEFAULT_CONTACT_RADIUS   # m, a soft finger's contact patch radius
+
+    def __reduce__(self):
+        values = [getattr(self, f.name) for f in dataclasses.fields(self)]
+        values[2] = portable_analysis(self.analysis)
+        return Problem, tuple(values)
+
+
+@dataclass(frozen=True)
+class _SI:
+    """A quantity's SI magnitude, standing in for its pint value in a portable analysis."""
+
+    magnitude: float
+
+
+def portable_analysis(analysis):
+    """The parts of an analysis the planner reads while it plans (declarations,
+    resolutions, SI values), as a picklable ``Analysis``: pint values become their SI
+    magnitudes (``si`` answers the same; ``value`` has no units), and the
+    diagnostics, timings and check results are left out."""
+    if all(isinstance(v, _SI) for v in analysis.values.values()):
+        return analysis
+    return dataclasses.replace(
+        analysis, files=dict(analysis.files), robots=dict(analysis.robots), diagnostics=(), timings={},
+        extras={}, by_path={}, values={q: _SI(float(v.magnitude)) for q, v in analysis.values.items()})
 
 
 @dataclass(frozen=True)
