@@ -11,12 +11,13 @@ simulate each, evaluate every criterion, rank.
 * **Candidates.**  Samples whose simulation succeeded with at least one contact; each
   becomes a ``GraspResult``.  Ranking: grasps that pass every criterion first, then by
   score (``planner.criteria``), then by sample index; rank 1 is the best.
-* **Workers.**  ``workers > 1`` runs chunks of samples in a ``multiprocessing`` pool.
-  Each worker gets the built problem: inherited (fork) or pickled (spawn, forkserver);
-  no worker analyses the workspace again.
+* **Workers.**  ``workers > 1`` runs chunks of samples on this process and
+  ``workers - 1`` child processes (``planner.workers``), which get the built problem:
+  inherited (fork) or pickled (spawn, forkserver); no worker analyses the workspace
+  again, and a chunk goes to whichever process is free.
 * **Progress and cancellation.**  ``progress(done, total)`` is called after every
   simulated sample (serial) or finished chunk (workers); ``cancel()`` is polled as
-  often, and when it returns True the pool is terminated and ``PlanCancelled`` is
+  often, and when it returns True the worker processes are terminated and ``PlanCancelled`` is
   raised with the partial result.
 * **Timings** (seconds): ``problem``, ``sampling``, ``kinematics``, ``collision``,
   ``hull`` (summed over workers), ``simulate`` and ``evaluate`` (wall, summed over
@@ -25,7 +26,6 @@ simulate each, evaluate every criterion, rank.
 """
 from __future__ import annotations
 
-import multiprocessing
 import time
 from dataclasses import dataclass, replace
 from typing import Callable, Sequence
@@ -38,6 +38,7 @@ from planner.result import GraspResult, PlanResult, SampleFailure
 from planner.sampling import ApproachPose, sample_approaches
 from planner.settings import Settings
 from planner.simulate import Simulation, Simulator
+from planner.workers import run_chunks
 
 Progress = Callable[[int, int], None]
 Cancel = Callable[[], bool]
@@ -124,12 +125,10 @@ def plan(analysis, spec_name: str, samples: int = 100, seed: int = 0, workers: i
         _add(totals, runner.totals())
         return result()
     chunks = [jobs[i:i + CHUNK] for i in range(0, len(jobs), CHUNK)]
-    ctx = multiprocessing.get_context(context)
-    # The built problem goes to the workers: inherited when forked, pickled when spawned
-    # (Problem.__reduce__); a worker never analyses the workspace again.
-    pool = ctx.Pool(min(workers, len(chunks)), initializer=_init_worker, initargs=(problem, settings, edges))
+    runner = _Runner(problem, settings, edges)       # this process is one of the workers
+    outcomes = run_chunks(problem, settings, edges, chunks, workers, context, lambda c: _run_with(runner, c))
     try:
-        for grasps, failed, stats, count in pool.imap_unordered(_run_chunk, chunks):
+        for grasps, failed, stats, count in outcomes:
             graded.extend(grasps)
             failures.extend(failed)
             _add(totals, stats)
@@ -137,14 +136,9 @@ def plan(analysis, spec_name: str, samples: int = 100, seed: int = 0, workers: i
             if progress is not None:
                 progress(done, len(jobs))
             if cancel is not None and cancel():
-                pool.terminate()
                 raise PlanCancelled(result())
-        pool.close()
-    except BaseException:
-        pool.terminate()
-        raise
     finally:
-        pool.join()
+        outcomes.close()
     return result()
 
 
@@ -172,16 +166,8 @@ def run_jobs(problem: Problem, settings: Settings, jobs: Sequence[_Job]
     and counts of this chunk (``kinematics``, ``collision``, ``hull``, ``simulate``,
     ``evaluate`` in seconds; ``queries``, ``objects``).  ``rank`` orders the pooled grasps
     of every chunk; the result is that of ``plan`` with the same samples and seed."""
-    runner = _Runner(problem, settings, settings.cone_edges)
-    graded: list[tuple[int, GraspResult]] = []
-    failures: list[SampleFailure] = []
-    for job in jobs:
-        grasp = runner.run(job)
-        if isinstance(grasp, SampleFailure):
-            failures.append(grasp)
-        else:
-            graded.append((job.index, grasp))
-    return graded, failures, runner.totals()
+    graded, failures, stats, _ = _run_with(_Runner(problem, settings, settings.cone_edges), jobs)
+    return graded, failures, stats
 
 
 def rank(graded: Sequence[tuple[int, GraspResult]]) -> tuple[GraspResult, ...]:
@@ -250,25 +236,17 @@ def _add(totals: dict[str, float], more: dict[str, float]) -> None:
         totals[key] = totals.get(key, 0.0) + value
 
 
-# ---- worker processes ----------------------------------------------------------------
-
-_WORKER: _Runner | None = None
-
-
-def _init_worker(problem: Problem, settings: Settings, edges: int) -> None:
-    global _WORKER
-    _WORKER = _Runner(problem, settings, edges)
-
-
-def _run_chunk(jobs: list[_Job]) -> tuple[list[tuple[int, GraspResult]], dict[str, float], int]:
-    runner = _WORKER
+def _run_with(runner: _Runner, jobs: Sequence[_Job]
+              ) -> tuple[list[tuple[int, GraspResult]], list[SampleFailure], dict[str, float], int]:
+    """``jobs`` run by ``runner``: the candidates, the failures, this chunk's timings
+    and counts, and the number of jobs."""
     before = runner.totals()
-    out, failed = [], []
+    graded, failures = [], []
     for job in jobs:
         grasp = runner.run(job)
         if isinstance(grasp, SampleFailure):
-            failed.append(grasp)
+            failures.append(grasp)
         else:
-            out.append((job.index, grasp))
+            graded.append((job.index, grasp))
     after = runner.totals()
-    return out, failed, {k: after[k] - before[k] for k in after}, len(jobs)
+    return graded, failures, {k: after[k] - before[k] for k in after}, len(jobs)

@@ -2,13 +2,16 @@
 and never analyse the workspace again; their plans are the serial plan."""
 from __future__ import annotations
 
+import multiprocessing
+import os
 import pickle
 import shutil
+import signal
 
 import pytest
 
 from gddl_lang.analysis import analyze
-from planner.plan import plan
+from planner.plan import PlanCancelled, plan
 from planner.problem import Problem, build_problem
 from planner.result import to_json
 
@@ -52,3 +55,31 @@ def test_workers_give_the_serial_plan_without_the_files(tmp_path, context):
     assert serial.candidates > 0
     assert without_timings(parallel) == without_timings(serial)
     assert parallel.timings["queries"] == serial.timings["queries"]
+
+
+def test_a_killed_worker_loses_nothing():
+    """A child killed in the middle of a plan: its chunks run in the calling process and
+    the plan is the serial one."""
+    analysis, problem = analysis_of("spray_bottle"), problem_of("spray_bottle", SPRAY_SPEC)
+    serial = plan(analysis, SPRAY_SPEC, samples=16, seed=5, problem=problem)
+    killed = []
+
+    def progress(done, total):
+        children = multiprocessing.active_children()
+        if not killed and children:
+            os.kill(children[0].pid, signal.SIGKILL)
+            killed.append(children[0].pid)
+
+    parallel = plan(analysis, SPRAY_SPEC, samples=16, seed=5, workers=2, problem=problem, context="fork",
+                    progress=progress)
+    assert killed
+    assert without_timings(parallel) == without_timings(serial)
+
+
+def test_cancelling_a_parallel_plan_ends_its_workers():
+    analysis, problem = analysis_of("spray_bottle"), problem_of("spray_bottle", SPRAY_SPEC)
+    with pytest.raises(PlanCancelled) as cancelled:
+        plan(analysis, SPRAY_SPEC, samples=40, seed=0, workers=2, problem=problem, context="fork",
+             cancel=lambda: True)
+    assert cancelled.value.partial.candidates < 40
+    assert multiprocessing.active_children() == []
