@@ -35,13 +35,14 @@ import numpy as np
 
 from planner.kinematics import joint_axis
 from planner.problem import ChoiceModel, Problem, Region, TaskModel
-from planner.quality import HullResult, hull_task_scale, wrench_hull
+from planner.quality import HullResult, epsilon_hull, hull_task_scale, wrench_hull
 from planner.result import Contact, CriterionResult
 from planner.simulate import Simulation, Simulator
 from planner.task_wrench import joint_push_ok, task_wrench_space
 from planner.wrench import contact_wrenches
 
 DEFAULT_EDGES = 8
+_FACET_CRITERIA = ("VolumeQuality", "TaskWrenchSpace")    # they read the full hull
 
 
 @dataclass(frozen=True, eq=False)
@@ -78,12 +79,17 @@ def contact_model(problem: Problem, default: str = "point") -> str:
 
 
 def evaluate(problem: Problem, choice: ChoiceModel, sim: Simulation, simulator: Simulator,
-             edges: int = DEFAULT_EDGES, model: str | None = None) -> Evaluation:
+             edges: int = DEFAULT_EDGES, model: str | None = None, full_hull: bool = False) -> Evaluation:
     """Every criterion of every primitive task for the simulated grasp ``sim``;
-    ``model``: the contact model (default: the hand's, else the simulator's setting)."""
+    ``model``: the contact model (default: the hand's, else the simulator's setting).
+    The GWS is the full hull when a criterion needs its volume or facets, or when
+    ``full_hull`` (the reference path), and otherwise ``epsilon_hull`` (the same
+    verdicts, epsilon to 1e-9 of the largest wrench norm)."""
     t0 = time.perf_counter()
     model = model or contact_model(problem, simulator.settings.contact_model)
-    hull = wrench_hull(grasp_wrenches(problem, sim.contacts, edges, model))
+    wrenches = grasp_wrenches(problem, sim.contacts, edges, model)
+    needs = full_hull or any(c.kind in _FACET_CRITERIA for task in problem.tasks for c in task.criteria)
+    hull = wrench_hull(wrenches) if needs else epsilon_hull(wrenches)
     hull_seconds = time.perf_counter() - t0
     results: list[CriterionResult] = []
     hints = 0

@@ -27,10 +27,28 @@ built again with the default options, and then of the input moved by a seeded
 relative perturbation of 1e-9; only a failure of all three is reported (with
 Qhull's message).  So a superset of wrenches never loses force closure to a
 precision error of its own.
+
+*Epsilon from subsets* (``epsilon_hull``, what the planner uses when no criterion
+needs the volume or the facets).  A full hull of 50-130 wrenches has thousands of
+facets (about 27 ms), but epsilon depends only on the facet nearest the origin.  So the
+hull is built of a subset S (first the farthest wrench along each of the 12 axis
+directions), and S grows by the farthest wrench beyond each of its 20 nearest facets,
+until its nearest facet (normal a, offset b) has no wrench beyond it.  Then b is the
+GWS's epsilon: hull(S) lies in the GWS, so the ball of radius b inside hull(S) is
+inside it (epsilon >= b), and the plane a . x = b supports every wrench (epsilon <= b).
+This is the certificate of the expanding-polytope idea (van den Bergen 2001) and of
+incremental support-point schemes for the Q distance (Zhu & Wang 2003), with Qhull
+building each subset's hull; S ends at about 20 wrenches and a few hundred facets, in
+about 4 rounds.  A wrench counts as beyond when it is more than 1e-9 of the largest
+wrench norm beyond the plane, so the epsilon is exact to that (Qhull's joggle moves
+it by about 1e-11 either way).  When the origin is not strictly inside (no force
+closure) or a subset's hull fails, the full hull is built instead, so that verdicts
+and reasons are ``wrench_hull``'s.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -43,6 +61,12 @@ _RANK_TOLERANCE = 1e-9
 # Facet offsets below this fraction of the largest wrench norm count as zero:
 # the origin then lies on the hull boundary, which is not force closure.
 _INSIDE_TOLERANCE = 1e-10
+# epsilon_hull: a facet supports the whole GWS when no wrench lies further beyond it
+# than this fraction of the largest wrench norm (so epsilon is exact to as much).
+_CERTIFICATE_TOLERANCE = 1e-9
+_SEED_DIRECTIONS = np.vstack([np.eye(DIMENSIONS), -np.eye(DIMENSIONS)])
+_FACETS_PER_ROUND = 20     # the nearest facets whose farthest wrenches join each round
+_MAX_ROUNDS = 40
 
 
 @dataclass(frozen=True, eq=False)
@@ -62,6 +86,7 @@ class HullResult:
     reason: str | None
     facet_normals: np.ndarray = field(repr=False)
     facet_offsets: np.ndarray = field(repr=False)
+    complete: bool = True    # False from epsilon_hull: volume NaN, no facets (not needed)
 
 
 def wrench_hull(wrenches: np.ndarray) -> HullResult:
@@ -91,6 +116,45 @@ def wrench_hull(wrenches: np.ndarray) -> HullResult:
     else:
         reason = "origin lies on the boundary of the grasp wrench space (epsilon is 0)"
     return HullResult(False, 0.0, float(hull.volume), reason, normals, offsets)
+
+
+def epsilon_hull(wrenches: np.ndarray) -> HullResult:
+    """Force closure and epsilon of (n, 6) wrenches as ``wrench_hull`` gives them, from
+    the hulls of growing subsets (module docstring, *Epsilon from subsets*); the
+    result is not ``complete``: its volume is NaN and it has no facets.  When the origin
+    is not strictly inside, or a subset's hull fails, it is ``wrench_hull``'s result."""
+    w = _as_wrenches(wrenches, "wrenches")
+    reason = degeneracy_reason(w)
+    if reason is not None:
+        return _no_hull(reason)
+    w = np.unique(np.round(w, 12), axis=0)
+    norm = float(np.linalg.norm(w, axis=1).max())
+    inside, slack = _INSIDE_TOLERANCE * norm, _CERTIFICATE_TOLERANCE * norm
+    chosen = np.zeros(len(w), dtype=bool)
+    chosen[np.argmax(w @ _SEED_DIRECTIONS.T, axis=0)] = True
+    for _ in range(_MAX_ROUNDS):
+        if chosen.sum() <= DIMENSIONS or chosen.all():
+            break
+        try:
+            hull = ConvexHull(w[chosen], qhull_options="QJ")
+        except QhullError:
+            break
+        normals, offsets = hull.equations[:, :DIMENSIONS], -hull.equations[:, DIMENSIONS]
+        low = offsets <= inside
+        if low.any():       # the origin is not inside this subset: grow it past those facets
+            support = np.argmax(w @ normals[low].T, axis=0)
+        else:
+            order = np.argsort(offsets)[:_FACETS_PER_ROUND]
+            reach = w @ normals[order].T                           # (n, k)
+            beyond = reach.max(axis=0) - offsets[order] > slack
+            if not beyond[0]:      # the nearest facet supports every wrench: it is the GWS's
+                return HullResult(True, float(offsets[order[0]]), math.nan, None,
+                                  np.zeros((0, DIMENSIONS)), np.zeros(0), complete=False)
+            support = np.argmax(reach[:, beyond], axis=0)
+        if chosen[support].all():
+            break
+        chosen[support] = True
+    return wrench_hull(w)
 
 
 def _robust_hull(w: np.ndarray) -> ConvexHull | str:
