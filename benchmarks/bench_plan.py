@@ -62,6 +62,8 @@ def child(root: str, samples: int, seed: int) -> None:
         timed(simulate.Simulator, name, step)
     timed(planning, "evaluate", "criteria")
     timed(criteria, "wrench_hull", "hull")
+    if hasattr(criteria, "epsilon_hull"):
+        timed(criteria, "epsilon_hull", "hull")
     hands = Path(root) / "examples" / "hands"
     paths = [str(Path(root) / "examples" / "spray_bottle")] + ([str(hands)] if hands.is_dir() else [])
     analysis = analyze(paths)
@@ -140,16 +142,22 @@ def workers(samples: int, seed: int, count: int, repeats: int) -> None:
     reference = plan(analysis, SPEC, samples=samples, seed=seed, problem=problem)
     wall = best_wall(lambda: plan(analysis, SPEC, samples=samples, seed=seed, problem=problem), repeats)
     for context in ("fork", "spawn"):
-        results = []
+        results, cpu = [], []
 
         def parallel(context=context):
+            before = os.times()
             results.append(plan(analysis, SPEC, samples=samples, seed=seed, workers=count, problem=problem,
                                 context=context))
+            after = os.times()
+            cpu.append((after.user + after.system - before.user - before.system,
+                        after.children_user + after.children_system - before.children_user - before.children_system))
         wall_k = best_wall(parallel, repeats)
         same = all([g.wrist_pose.tolist() for g in r.grasps] == [g.wrist_pose.tolist() for g in reference.grasps]
                    and [g.score for g in r.grasps] == [g.score for g in reference.grasps] for r in results)
+        mine, children = cpu[-1]
         print(f"--workers {count} [{context}]: {wall_k:.2f} s vs {wall:.2f} s serial, speed-up "
-              f"{wall / wall_k:.2f}x (goal >= 1.8x); same grasps as serial: {same}")
+              f"{wall / wall_k:.2f}x (goal >= 1.8x); same grasps as serial: {same}; cpu s: calling process "
+              f"{mine:.2f}, children {children:.2f} (with spawn: their start-up too)")
 
 
 def main() -> None:
