@@ -10,6 +10,7 @@
 * **Nothing is lost.**  Each claim records its claimant; the chunks of a child that
   died, or whose chunk raised, run in the calling process (which then raises what the
   serial plan would).
+* **One BLAS thread per process** while a plan runs on several (``threadpoolctl``).
 * Results come back as ``(graded, failures, stats, count)`` per chunk, in the order
   they finish; the caller ranks them (a total order), so the plan is the serial one.
 """
@@ -18,6 +19,8 @@ from __future__ import annotations
 import multiprocessing
 import queue
 from typing import Callable, Iterator, Sequence
+
+from threadpoolctl import threadpool_limits
 
 Chunk = Sequence            # of planner.plan._Job
 Outcome = tuple[list, list, dict, int]
@@ -37,9 +40,14 @@ def run_chunks(problem, settings, edges: int, chunks: Sequence[Chunk], workers: 
                                                  claims, results), daemon=True)
                 for k in range(max(0, min(workers - 1, len(chunks) - 1)))]
     done: set[int] = set()
+    started = []
+    # One BLAS thread per process: OpenBLAS's own threads on top of the processes
+    # oversubscribe the cores and spin (twice the CPU time for the same work).
+    limits = threadpool_limits(limits=1, user_api="blas")
     try:
         for child in children:
             child.start()
+            started.append(child)
         while True:
             k = _claim(counter, claims, len(chunks), _MINE)
             if k is None:
@@ -54,11 +62,12 @@ def run_chunks(problem, settings, edges: int, chunks: Sequence[Chunk], workers: 
                 done.add(k)
                 yield run_here(chunks[k])
     finally:
-        for child in children:
+        for child in started:
             if child.is_alive():
                 child.terminate()
             child.join(timeout=5)
         results.close()
+        limits.restore_original_limits()
 
 
 def _claim(counter, claims, n: int, who: int) -> int | None:
@@ -94,6 +103,7 @@ def _collect(results, done: set[int], block: bool, chunks, run_here) -> Iterator
 def _child(who: int, problem, settings, edges: int, chunks, counter, claims, results) -> None:
     from planner.plan import _Runner, _run_with      # here, so that importing this module stays light
 
+    threadpool_limits(limits=1, user_api="blas")
     runner = _Runner(problem, settings, edges)
     while True:
         k = _claim(counter, claims, len(chunks), who)
