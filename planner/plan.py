@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, replace
+from functools import partial
 from typing import Callable, Sequence
 
 import numpy as np
@@ -126,7 +127,8 @@ def plan(analysis, spec_name: str, samples: int = 100, seed: int = 0, workers: i
         return result()
     chunks = [jobs[i:i + CHUNK] for i in range(0, len(jobs), CHUNK)]
     runner = _Runner(problem, settings, edges)       # this process is one of the workers
-    outcomes = run_chunks(problem, settings, edges, chunks, workers, context, lambda c: _run_with(runner, c))
+    outcomes = run_chunks(partial(_Runner, problem, settings, edges), _run_with, chunks, workers, context,
+                          lambda c: _run_with(runner, c))
     try:
         for grasps, failed, stats, count in outcomes:
             graded.extend(grasps)

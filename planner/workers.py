@@ -28,15 +28,18 @@ _WAIT = 0.05                # s between liveness checks while waiting for childr
 _MINE = 0                   # claimant id of the calling process; children are 1, 2, ...
 
 
-def run_chunks(problem, settings, edges: int, chunks: Sequence[Chunk], workers: int, context: str | None,
+def run_chunks(make_runner: Callable[[], object], run_chunk: Callable[[object, Chunk], Outcome],
+               chunks: Sequence[Chunk], workers: int, context: str | None,
                run_here: Callable[[Chunk], Outcome]) -> Iterator[Outcome]:
-    """Outcomes of every chunk (module docstring); ``run_here`` runs a chunk in this
-    process.  Closing the iterator early (cancellation) terminates the children."""
+    """Outcomes of every chunk (module docstring).  A child calls ``make_runner()`` once
+    (picklable: it carries the problem) and ``run_chunk(runner, chunk)`` per chunk;
+    ``run_here`` runs a chunk in this process.  Closing the iterator early
+    (cancellation) terminates the children."""
     ctx = multiprocessing.get_context(context)
     counter = ctx.Value("i", 0)
     claims = ctx.Array("i", [-1] * len(chunks))
     results = ctx.Queue()
-    children = [ctx.Process(target=_child, args=(k + 1, problem, settings, edges, list(chunks), counter,
+    children = [ctx.Process(target=_child, args=(k + 1, make_runner, run_chunk, list(chunks), counter,
                                                  claims, results), daemon=True)
                 for k in range(max(0, min(workers - 1, len(chunks) - 1)))]
     done: set[int] = set()
@@ -100,16 +103,14 @@ def _collect(results, done: set[int], block: bool, chunks, run_here) -> Iterator
         yield run_here(chunks[k]) if kind == "error" else payload
 
 
-def _child(who: int, problem, settings, edges: int, chunks, counter, claims, results) -> None:
-    from planner.plan import _Runner, _run_with      # here, so that importing this module stays light
-
+def _child(who: int, make_runner, run_chunk, chunks, counter, claims, results) -> None:
     threadpool_limits(limits=1, user_api="blas")
-    runner = _Runner(problem, settings, edges)
+    runner = make_runner()
     while True:
         k = _claim(counter, claims, len(chunks), who)
         if k is None:
             return
         try:
-            results.put(("done", k, _run_with(runner, chunks[k])))
+            results.put(("done", k, run_chunk(runner, chunks[k])))
         except Exception as error:       # the calling process runs the chunk again and raises it
             results.put(("error", k, repr(error)))
