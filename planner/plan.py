@@ -11,12 +11,13 @@ simulate each, evaluate every criterion, rank.
 * **Candidates.**  Samples whose simulation succeeded with at least one contact; each
   becomes a ``GraspResult``.  Ranking: grasps that pass every criterion first, then by
   score (``planner.criteria``), then by sample index; rank 1 is the best.
-* **Workers.**  ``workers > 1`` runs chunks of samples in a ``multiprocessing`` pool.
-  Each worker rebuilds the problem from the analysed files' texts (so unsaved editor
-  buffers count) unless it inherited it (fork); the pool is spawn-safe.
+* **Workers.**  ``workers > 1`` runs chunks of samples on this process and
+  ``workers - 1`` child processes (``planner.workers``), which get the built problem:
+  inherited (fork) or pickled (spawn, forkserver); no worker analyses the workspace
+  again, and a chunk goes to whichever process is free.
 * **Progress and cancellation.**  ``progress(done, total)`` is called after every
   simulated sample (serial) or finished chunk (workers); ``cancel()`` is polled as
-  often, and when it returns True the pool is terminated and ``PlanCancelled`` is
+  often, and when it returns True the worker processes are terminated and ``PlanCancelled`` is
   raised with the partial result.
 * **Timings** (seconds): ``problem``, ``sampling``, ``kinematics``, ``collision``,
   ``hull`` (summed over workers), ``simulate`` and ``evaluate`` (wall, summed over
@@ -25,10 +26,9 @@ simulate each, evaluate every criterion, rank.
 """
 from __future__ import annotations
 
-import multiprocessing
-import os
 import time
 from dataclasses import dataclass, replace
+from functools import partial
 from typing import Callable, Sequence
 
 import numpy as np
@@ -39,6 +39,7 @@ from planner.result import GraspResult, PlanResult, SampleFailure
 from planner.sampling import ApproachPose, sample_approaches
 from planner.settings import Settings
 from planner.simulate import Simulation, Simulator
+from planner.workers import run_chunks
 
 Progress = Callable[[int, int], None]
 Cancel = Callable[[], bool]
@@ -124,15 +125,12 @@ def plan(analysis, spec_name: str, samples: int = 100, seed: int = 0, workers: i
                 progress(done, len(jobs))
         _add(totals, runner.totals())
         return result()
-    texts = {path: fs.text for path, fs in analysis.files.items() if not path.endswith("stdlib/units.gddl")}
     chunks = [jobs[i:i + CHUNK] for i in range(0, len(jobs), CHUNK)]
-    ctx = multiprocessing.get_context(context)
-    global _INHERITED
-    _INHERITED = (problem.specification, problem)       # fork: the workers reuse it
-    pool = ctx.Pool(min(workers, len(chunks)), initializer=_init_worker,
-                    initargs=(texts, problem.specification, settings, edges))
+    runner = _Runner(problem, settings, edges)       # this process is one of the workers
+    outcomes = run_chunks(partial(_Runner, problem, settings, edges), _run_with, chunks, workers, context,
+                          lambda c: _run_with(runner, c))
     try:
-        for grasps, failed, stats, count in pool.imap_unordered(_run_chunk, chunks):
+        for grasps, failed, stats, count in outcomes:
             graded.extend(grasps)
             failures.extend(failed)
             _add(totals, stats)
@@ -140,15 +138,9 @@ def plan(analysis, spec_name: str, samples: int = 100, seed: int = 0, workers: i
             if progress is not None:
                 progress(done, len(jobs))
             if cancel is not None and cancel():
-                pool.terminate()
                 raise PlanCancelled(result())
-        pool.close()
-    except BaseException:
-        pool.terminate()
-        raise
     finally:
-        pool.join()
-        _INHERITED = None
+        outcomes.close()
     return result()
 
 
@@ -176,16 +168,8 @@ def run_jobs(problem: Problem, settings: Settings, jobs: Sequence[_Job]
     and counts of this chunk (``kinematics``, ``collision``, ``hull``, ``simulate``,
     ``evaluate`` in seconds; ``queries``, ``objects``).  ``rank`` orders the pooled grasps
     of every chunk; the result is that of ``plan`` with the same samples and seed."""
-    runner = _Runner(problem, settings, settings.cone_edges)
-    graded: list[tuple[int, GraspResult]] = []
-    failures: list[SampleFailure] = []
-    for job in jobs:
-        grasp = runner.run(job)
-        if isinstance(grasp, SampleFailure):
-            failures.append(grasp)
-        else:
-            graded.append((job.index, grasp))
-    return graded, failures, runner.totals()
+    graded, failures, stats, _ = _run_with(_Runner(problem, settings, settings.cone_edges), jobs)
+    return graded, failures, stats
 
 
 def rank(graded: Sequence[tuple[int, GraspResult]]) -> tuple[GraspResult, ...]:
@@ -254,35 +238,17 @@ def _add(totals: dict[str, float], more: dict[str, float]) -> None:
         totals[key] = totals.get(key, 0.0) + value
 
 
-# ---- worker processes ----------------------------------------------------------------
-
-_INHERITED: tuple[str, Problem] | None = None
-_WORKER: _Runner | None = None
-
-
-def _init_worker(texts: dict[str, str], spec_name: str, settings: Settings, edges: int) -> None:
-    global _WORKER
-    if _INHERITED is not None and _INHERITED[0] == spec_name:
-        problem = _INHERITED[1]
-    else:
-        from gddl_lang.analysis import analyze
-        analysis = analyze([], overlays=texts)
-        built = build_problem(analysis, spec_name)
-        if isinstance(built, ProblemError):
-            raise RuntimeError(f"worker {os.getpid()} cannot rebuild the problem: {built.reason}")
-        problem = built
-    _WORKER = _Runner(problem, settings, edges)
-
-
-def _run_chunk(jobs: list[_Job]) -> tuple[list[tuple[int, GraspResult]], dict[str, float], int]:
-    runner = _WORKER
+def _run_with(runner: _Runner, jobs: Sequence[_Job]
+              ) -> tuple[list[tuple[int, GraspResult]], list[SampleFailure], dict[str, float], int]:
+    """``jobs`` run by ``runner``: the candidates, the failures, this chunk's timings
+    and counts, and the number of jobs."""
     before = runner.totals()
-    out, failed = [], []
+    graded, failures = [], []
     for job in jobs:
         grasp = runner.run(job)
         if isinstance(grasp, SampleFailure):
-            failed.append(grasp)
+            failures.append(grasp)
         else:
-            out.append((job.index, grasp))
+            graded.append((job.index, grasp))
     after = runner.totals()
-    return out, failed, {k: after[k] - before[k] for k in after}, len(jobs)
+    return graded, failures, {k: after[k] - before[k] for k in after}, len(jobs)

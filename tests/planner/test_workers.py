@@ -1,0 +1,85 @@
+"""Worker processes get the built problem (inherited when forked, pickled when spawned)
+and never analyse the workspace again; their plans are the serial plan."""
+from __future__ import annotations
+
+import multiprocessing
+import os
+import pickle
+import shutil
+import signal
+
+import pytest
+
+from gddl_lang.analysis import analyze
+from planner.plan import PlanCancelled, plan
+from planner.problem import Problem, build_problem
+from planner.result import to_json
+
+from .workspace import EXAMPLES, SPRAY_SPEC, analysis_of, problem_of
+
+EXAMPLE_SPECS = [("spray_bottle", SPRAY_SPEC), ("mug", "mug.gripper_carry_mug"),
+                 ("hot_pan", "hot_pan.gripper_carry_hot_pan")]
+
+
+def without_timings(result) -> dict:
+    data = to_json(result)
+    data.pop("timings")
+    return data
+
+
+@pytest.mark.parametrize("name,spec", EXAMPLE_SPECS)
+def test_a_pickled_problem_plans_like_the_original(name, spec):
+    problem = problem_of(name, spec)
+    copy = pickle.loads(pickle.dumps(problem))
+    assert isinstance(copy, Problem) and copy is not problem
+    original = plan(analysis_of(name), spec, samples=6, seed=0, problem=problem)
+    copied = plan(copy.analysis, spec, samples=6, seed=0, problem=copy)
+    assert original.candidates > 0
+    assert without_timings(copied) == without_timings(original)
+
+
+@pytest.mark.parametrize("context", ["fork", "spawn"])
+def test_workers_give_the_serial_plan_without_the_files(tmp_path, context):
+    """The workspace is copied, analysed and its problem built, then the copy is deleted:
+    a worker that analysed or read a file again would fail.  Two workers, forked or
+    spawned, give exactly the serial plan (grasps, failures, counts)."""
+    for folder in ("spray_bottle", "hands"):
+        shutil.copytree(EXAMPLES / folder, tmp_path / folder)
+    analysis = analyze([tmp_path / "spray_bottle", tmp_path / "hands"])
+    problem = build_problem(analysis, SPRAY_SPEC)
+    assert isinstance(problem, Problem)
+    serial = plan(analysis, SPRAY_SPEC, samples=12, seed=3, problem=problem)
+    shutil.rmtree(tmp_path / "spray_bottle")
+    shutil.rmtree(tmp_path / "hands")
+    parallel = plan(analysis, SPRAY_SPEC, samples=12, seed=3, workers=2, problem=problem, context=context)
+    assert serial.candidates > 0
+    assert without_timings(parallel) == without_timings(serial)
+    assert parallel.timings["queries"] == serial.timings["queries"]
+
+
+def test_a_killed_worker_loses_nothing():
+    """A child killed in the middle of a plan: its chunks run in the calling process and
+    the plan is the serial one."""
+    analysis, problem = analysis_of("spray_bottle"), problem_of("spray_bottle", SPRAY_SPEC)
+    serial = plan(analysis, SPRAY_SPEC, samples=16, seed=5, problem=problem)
+    killed = []
+
+    def progress(done, total):
+        children = multiprocessing.active_children()
+        if not killed and children:
+            os.kill(children[0].pid, signal.SIGKILL)
+            killed.append(children[0].pid)
+
+    parallel = plan(analysis, SPRAY_SPEC, samples=16, seed=5, workers=2, problem=problem, context="fork",
+                    progress=progress)
+    assert killed
+    assert without_timings(parallel) == without_timings(serial)
+
+
+def test_cancelling_a_parallel_plan_ends_its_workers():
+    analysis, problem = analysis_of("spray_bottle"), problem_of("spray_bottle", SPRAY_SPEC)
+    with pytest.raises(PlanCancelled) as cancelled:
+        plan(analysis, SPRAY_SPEC, samples=40, seed=0, workers=2, problem=problem, context="fork",
+             cancel=lambda: True)
+    assert cancelled.value.partial.candidates < 40
+    assert multiprocessing.active_children() == []
