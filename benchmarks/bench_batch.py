@@ -33,7 +33,7 @@ from gddl_lang.analysis import analyze  # noqa: E402
 from planner.batch.cluster import open_cluster  # noqa: E402
 from planner.batch.runner import run_batch  # noqa: E402
 from planner.plan import plan  # noqa: E402
-from planner.result import to_json  # noqa: E402
+from planner.results.result import to_json  # noqa: E402
 from planner.settings import Settings  # noqa: E402
 
 SPECS = ["sdh_spray_with_spray_bottle", "mug.gripper_carry_mug", "hot_pan.gripper_carry_hot_pan"]

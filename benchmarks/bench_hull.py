@@ -18,8 +18,8 @@ from scipy.spatial import ConvexHull
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from planner.quality import degeneracy_reason, wrench_hull  # noqa: E402
-from planner.wrench import friction_cone_wrenches  # noqa: E402
+from planner.quality.metrics import degeneracy_reason, wrench_hull  # noqa: E402
+from planner.quality.wrench import friction_cone_wrenches  # noqa: E402
 
 EDGES = 8
 REPETITIONS = 50

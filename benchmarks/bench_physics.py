@@ -11,7 +11,7 @@ from pathlib import Path
 from gddl_lang.analysis import analyze
 from planner.physics.validate import validate_grasp
 from planner.plan import plan
-from planner.problem import build_problem
+from planner.problem.build import build_problem
 
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLES = (("mug", "gripper_carry_mug"), ("hot_pan", "gripper_carry_hot_pan"),

@@ -40,10 +40,11 @@ def child(root: str, samples: int, seed: int) -> None:
     """One timed plan with the planner under ``root``; prints its figures as JSON."""
     sys.path.insert(0, root)
     from gddl_lang.analysis import analyze
-    from planner import criteria, simulate
+    from planner.criteria import evaluate as criteria
+    from planner.closing import simulate
     from planner import plan as planning
     from planner.plan import plan
-    from planner.problem import build_problem
+    from planner.problem.build import build_problem
 
     spent = dict.fromkeys(STEPS, 0.0)
 
@@ -135,7 +136,7 @@ def workers(samples: int, seed: int, count: int, repeats: int) -> None:
     sys.path.insert(0, str(ROOT))
     from gddl_lang.analysis import analyze
     from planner.plan import plan
-    from planner.problem import build_problem
+    from planner.problem.build import build_problem
 
     analysis = analyze([str(ROOT / "examples" / "spray_bottle"), str(ROOT / "examples" / "hands")])
     problem = build_problem(analysis, SPEC)

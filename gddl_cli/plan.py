@@ -20,8 +20,9 @@ from gddl_lang.files import output_problem
 from gddl_cli.progress import progress_reporter
 from planner.batch.cluster import ClusterError
 from planner.plan import PlanError, plan
-from planner.problem import Problem, ProblemError, build_problem, find_specification
-from planner.result import GraspResult, PlanResult, write_json
+from planner.problem.model import Problem, ProblemError
+from planner.problem.build import build_problem, find_specification
+from planner.results.result import GraspResult, PlanResult, write_json
 from planner.settings import CONTACT_MODELS, Settings, make_settings
 
 from .diagnostic_text import format_text, related_lines
@@ -271,8 +272,8 @@ def _epsilon(g: GraspResult) -> float:
 
 def render(path: str, problem: Problem, grasp: GraspResult) -> None:
     """Draw ``grasp`` (object, hand, contacts, friction cones) to a PNG."""
-    from planner.render import render_grasp
-    from planner.scene import hand_parts, object_parts
+    from planner.results.render import render_grasp
+    from planner.results.scene import hand_parts, object_parts
     points = np.array([c.point for c in grasp.contacts]).reshape(-1, 3)
     normals = np.array([c.normal for c in grasp.contacts]).reshape(-1, 3)
     verdict = "passes every criterion" if grasp.passed else "fails some criterion"

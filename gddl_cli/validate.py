@@ -17,8 +17,9 @@ from pathlib import Path
 from gddl_lang.analysis import analyze
 from gddl_lang.files import output_problem
 
-from planner.problem import ProblemError, build_problem
-from planner.result import read_json, write_json
+from planner.problem.model import ProblemError
+from planner.problem.build import build_problem
+from planner.results.result import read_json, write_json
 
 from .package_path import add_package_path_argument, package_path
 from .plan import _positive, physics_label

@@ -1,11 +1,11 @@
 """Grasp planner: contacts, friction cones, wrench-space quality, collision.
 
 Collision queries (``planner.collision``, the only user of python-fcl) and
-analytic contact frames (``planner.contact_geometry``) are imported from
+analytic contact frames (``planner.contacts.geometry``) are imported from
 their modules; the numeric core is re-exported here.
 """
 
-from planner.quality import (
+from planner.quality.metrics import (
     HullResult,
     degeneracy_reason,
     epsilon_quality,
@@ -15,7 +15,7 @@ from planner.quality import (
     volume_quality,
     wrench_hull,
 )
-from planner.wrench import friction_cone_wrenches
+from planner.quality.wrench import friction_cone_wrenches
 
 __all__ = [
     "HullResult",

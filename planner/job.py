@@ -25,10 +25,11 @@ from gddl_lang.analysis import analyze, parse_sources, with_diagnostics
 from gddl_lang.files import output_problem, write_atomic
 from gddl_lang.paths import PathPolicy
 from planner.plan import PlanError, plan
-from planner.problem import ProblemError, build_problem
-from planner.report import markdown_report, summary
-from planner.result import to_json
-from planner.scene import scene_json
+from planner.problem.model import ProblemError
+from planner.problem.build import build_problem
+from planner.results.report import markdown_report, summary
+from planner.results.result import to_json
+from planner.results.scene import scene_json
 from planner.settings import make_settings
 
 PROGRESS_INTERVAL = 0.1    # seconds between progress events

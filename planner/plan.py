@@ -10,7 +10,7 @@ simulate each, evaluate every criterion, rank.
   the number of workers.
 * **Candidates.**  Samples whose simulation succeeded with at least one contact; each
   becomes a ``GraspResult``.  Ranking: grasps that pass every criterion first, then by
-  score (``planner.criteria``), then by sample index; rank 1 is the best.
+  score (``planner.criteria.evaluate``), then by sample index; rank 1 is the best.
 * **Workers.**  ``workers > 1`` runs chunks of samples on this process and
   ``workers - 1`` child processes (``planner.workers``), which get the built problem:
   inherited (fork) or pickled (spawn, forkserver); no worker analyses the workspace
@@ -33,12 +33,13 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from planner.criteria import DEFAULT_EDGES, evaluate
-from planner.problem import ChoiceModel, Problem, ProblemError, build_problem
-from planner.result import GraspResult, PlanResult, SampleFailure
-from planner.sampling import ApproachPose, sample_approaches
+from planner.criteria.evaluate import DEFAULT_EDGES, evaluate
+from planner.problem.model import ChoiceModel, Problem, ProblemError
+from planner.problem.build import build_problem
+from planner.results.result import GraspResult, PlanResult, SampleFailure
+from planner.sampling.samplers import ApproachPose, sample_approaches
 from planner.settings import Settings
-from planner.simulate import Simulation, Simulator
+from planner.closing.simulate import Simulation, Simulator
 from planner.workers import run_chunks
 
 Progress = Callable[[int, int], None]

@@ -139,18 +139,34 @@ def test_language_core_does_not_print():
 
 
 MAX_LINES = 500
-# Planner modules still over the limit until the planner is laid out by pipeline stage
-# (docs/architecture.md); remove an entry when its module is split.
-OVER_THE_LIMIT_FOR_NOW = {"planner/problem.py", "planner/simulate.py"}
 
 
 def test_modules_fit_a_screen_or_two():
     long = [f"{p.relative_to(ROOT).as_posix()} ({n} lines)" for pkg in PACKAGES for p in _modules(pkg)
-            if (n := len(p.read_text(encoding="utf-8").splitlines())) > MAX_LINES
-            and p.relative_to(ROOT).as_posix() not in OVER_THE_LIMIT_FOR_NOW]
+            if (n := len(p.read_text(encoding="utf-8").splitlines())) > MAX_LINES]
     assert long == [], f"modules over {MAX_LINES} lines"
 
 
 def test_only_planner_physics_imports_mujoco():
     users = [p.relative_to(ROOT).as_posix() for pkg in PACKAGES for p in _modules(pkg) if "mujoco" in _imports(p)]
     assert users and all(u.startswith("planner/physics/") for u in users), users
+
+
+# The planner's stages in their import order (docs/architecture.md): each imports only
+# the stages before it; every stage may use the shared modules and the result data.
+PLANNER_STAGES = ("sampling", "problem", "contacts", "closing", "quality", "criteria", "results")
+PLANNER_SHARED = {"planner.settings", "planner.collision", "planner.results.result"}
+
+
+def test_planner_stages_import_only_earlier_stages():
+    offences, graph = [], _graph()
+    for rank, stage in enumerate(PLANNER_STAGES):
+        allowed = {f"planner.{s}" for s in PLANNER_STAGES[:rank + 1]}
+        for module, edges in graph.items():
+            if not module.startswith(f"planner.{stage}."):
+                continue
+            for edge in edges:
+                if edge.startswith("planner.") and edge not in PLANNER_SHARED \
+                        and ".".join(edge.split(".")[:2]) not in allowed:
+                    offences.append(f"{module} imports {edge}")
+    assert offences == []

@@ -99,7 +99,7 @@ def placed_frames(analysis, obj: m.ObjectDecl) -> set[str] | None:
 
 
 def _not_placed(what: str, frame: m.FrameDecl, span, obj: m.ObjectDecl) -> Diagnostic:
-    # the planner's refusal (planner/problem.py), word for word
+    # the planner's refusal (planner/problem/), word for word
     return _warning("frame-not-placed", f"the {what} frame {frame.name} is not placed: no Pose in the object's "
                     "transformations connects it to the object's base frame", span,
                     (Related(obj.name_span, f"object '{obj.name}' and its transformations"),))

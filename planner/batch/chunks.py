@@ -13,7 +13,7 @@ from typing import Sequence
 
 from planner.batch.payload import load_problem
 from planner.plan import run_jobs
-from planner.result import GraspResult, SampleFailure
+from planner.results.result import GraspResult, SampleFailure
 from planner.settings import Settings
 
 MIN_CHUNK = 2       # samples per task at least: a task costs a few ms of scheduling

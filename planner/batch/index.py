@@ -12,7 +12,7 @@ from typing import Any
 from gddl_lang.diagnostics import Diagnostic
 from gddl_lang.files import write_atomic
 
-from planner.result import PlanResult, read_json
+from planner.results.result import PlanResult, read_json
 
 SCHEMA = "gddl-batch/1"
 INDEX = "index.json"

@@ -17,7 +17,7 @@ from typing import Any
 
 from gddl_lang.analysis import STDLIB_PATH
 
-from planner.result import SCHEMA
+from planner.results.result import SCHEMA
 from planner.settings import Settings
 
 _PLANNER = Path(__file__).resolve().parent.parent

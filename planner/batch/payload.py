@@ -19,7 +19,7 @@ import threading
 from types import MappingProxyType
 
 from planner import collision as col
-from planner.problem import Problem
+from planner.problem.model import Problem
 
 _PRIMITIVES = {"box": lambda d: col.box(d), "sphere": lambda d: col.sphere(*d),
                "cylinder": lambda d: col.cylinder(*d), "cone": lambda d: col.cone(*d)}

@@ -28,8 +28,9 @@ from planner.batch.index import Entry, planned, read_index, refused, result_file
 from planner.batch.inputs import plan_inputs, workspace_digest
 from planner.batch.payload import digest, dump_problem
 from planner.plan import rank, sample_jobs
-from planner.problem import Problem, ProblemError, build_problem
-from planner.result import PlanResult, write_json
+from planner.problem.model import Problem, ProblemError
+from planner.problem.build import build_problem
+from planner.results.result import PlanResult, write_json
 from planner.settings import Settings
 
 Progress = Callable[[int, int], None]

@@ -1,5 +1,5 @@
 """Pictures of a physics replay: PNG frames drawn by the matplotlib renderer
-(``planner.render``) on the simulated poses.
+(``planner.results.render``) on the simulated poses.
 
 MuJoCo's own offscreen renderer needs an OpenGL context (EGL or OSMesa); on a machine
 without a GPU driver or Mesa's libraries it cannot start (docs/planner.md §7), while the
@@ -16,12 +16,12 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from planner.kinematics import link_poses
+from planner.problem.kinematics import link_poses
 from planner.physics.model import GraspModel
 from planner.physics.validate import validate_grasp
-from planner.problem import Problem
-from planner.result import GraspResult, PhysicsResult
-from planner.scene import posed
+from planner.problem.model import Problem
+from planner.results.result import GraspResult, PhysicsResult
+from planner.results.scene import posed
 
 
 @dataclass(frozen=True, eq=False)
@@ -77,7 +77,7 @@ def replay_frames(problem: Problem, grasp: GraspResult) -> tuple[PhysicsResult, 
 def write_frames(prefix: str | os.PathLike, problem: Problem, grasp: GraspResult) -> list[Path]:
     """Replay ``grasp`` and draw its frames to ``PREFIX-1-open.png``, ``PREFIX-2-closed.png``
     and ``PREFIX-3-<test>.png`` (each written atomically); returns the files."""
-    from planner.render import render_grasp
+    from planner.results.render import render_grasp
     physics, frames = replay_frames(problem, grasp)
     base = Path(prefix)
     stem = base.name[:-4] if base.name.lower().endswith(".png") else base.name

@@ -20,7 +20,7 @@ Built with MuJoCo's ``MjSpec`` from the same URDF files the planner analysed:
   each hand-object pair): sliding friction = the GDDL ``Friction`` of the pair for that
   object link, and ``condim`` from the hand's contact model: frictionless → 1, point
   with friction → 3, soft finger → 4 with torsional coefficient ``(2/3) mu a`` (a
-  uniform-pressure disk of the hand's ``contact_radius`` a, as ``planner.criteria``).
+  uniform-pressure disk of the hand's ``contact_radius`` a, as ``planner.criteria.evaluate``).
   Meshes are MuJoCo meshes, which MuJoCo collides as their convex hulls.
 
 Gravity is off in the model: ``planner.physics.replay`` applies every disturbance

@@ -10,7 +10,7 @@ Protocol (docs/planner.md, "Physics validation"):
    +y, -y, +z and -z of the object's base frame (the six directions of DexGraspNet's
    validation, Wang et al. 2023), applied as ``m_i g`` at each object body's centre of
    mass; then every vertex of each primitive task's task wrench space
-   (``planner.task_wrench``: the wrench the grasp must apply, so the environment's
+   (``planner.quality.task_wrench``: the wrench the grasp must apply, so the environment's
    wrench on the object is its negative), applied at the object's centre of mass.
    How far the object moved while the hand closed is not judged: the planner closes
    on a fixed object, the replay on a free one, so a jaw that touches first centres it.

@@ -13,12 +13,13 @@ import numpy as np
 
 from gddl_lang import model as m
 
-from planner.criteria import contact_model, task_frame_pose
+from planner.criteria.evaluate import contact_model, task_frame_pose
 from planner.physics import replay
 from planner.physics.model import ENGINE, ModelError, build_model
-from planner.problem import ChoiceModel, Problem, find_specification
-from planner.result import GraspResult, JointPushCheck, PhysicsResult, PhysicsTest, PlanResult
-from planner.task_wrench import task_wrench_space
+from planner.problem.model import ChoiceModel, Problem
+from planner.problem.build import find_specification
+from planner.results.result import GraspResult, JointPushCheck, PhysicsResult, PhysicsTest, PlanResult
+from planner.quality.task_wrench import task_wrench_space
 
 
 def robots(problem: Problem) -> tuple[m.UrdfRobot, m.UrdfRobot]:

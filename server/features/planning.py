@@ -255,7 +255,7 @@ def _finish(server, spec, run: Run, done: dict | None, token) -> dict:
         return outcome(server, "cancelled", f"planning '{spec.name}' was cancelled")
     kind = (done or {}).get("event")
     if kind == "done":
-        from planner.report import summary_text
+        from planner.results.report import summary_text
         text = f"{spec.name}: {summary_text(done['summary'])}"
         end(text)
         server.plan_results[spec.qname] = done
@@ -275,7 +275,7 @@ def _finish(server, spec, run: Run, done: dict | None, token) -> dict:
 
 def result_diagnostics(server, path: str) -> list[lsp.Diagnostic]:
     """An information diagnostic on each specification of `path` with a last result."""
-    from planner.report import summary_text
+    from planner.results.report import summary_text
     analysis = server.analysis
     fs = analysis.files.get(path) if analysis is not None else None
     out = []
@@ -297,9 +297,9 @@ def _saved_result(server, spec: m.SpecificationDecl) -> dict | None:
     if spec.qname in server.plan_results_read:
         return None
     server.plan_results_read.add(spec.qname)
-    from planner.report import summary
+    from planner.results.report import summary
     from gddl_lang.paths import PathPolicy, Refused, read_text
-    from planner.result import from_json
+    from planner.results.result import from_json
     path = results_folder(server, spec.span.path) / f"{_file_name(spec.qname)}.json"
     if not path.exists():
         return None
@@ -334,7 +334,7 @@ def _find(analysis, name: str, path: str | None) -> m.SpecificationDecl | None:
 
 
 def _errors(analysis, spec) -> list:
-    from planner.problem import specification_errors
+    from planner.problem.build import specification_errors
     return [d for d in specification_errors(analysis, spec) if d.severity == ERROR]
 
 

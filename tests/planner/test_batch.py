@@ -18,7 +18,7 @@ from gddl_cli.main import main
 from planner.batch.cluster import open_cluster
 from planner.batch.runner import run_batch
 from planner.plan import plan
-from planner.result import read_json, to_json
+from planner.results.result import read_json, to_json
 from planner.settings import Settings
 
 from .dask_cluster import start_cluster
@@ -170,7 +170,7 @@ def test_an_index_never_sends_a_read_outside_the_output_folder(tmp_path):
     from planner.batch.index import Entry, read_index, reusable, write_index
     out = tmp_path / "out"
     out.mkdir()
-    from planner.result import PlanResult, write_json
+    from planner.results.result import PlanResult, write_json
     result = PlanResult(SPRAY_SPEC, "hand", "object", SAMPLES, SEED, 0)
     write_json(tmp_path / "outside.json", result)
     write_json(out / f"{SPRAY_SPEC}.json", result)

@@ -7,7 +7,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from planner import collision as col
-from planner import contact_geometry as cg
+from planner.contacts import geometry as cg
 
 # Shapes used throughout: (kind, dimensions, surface function, implicit
 # function that is < 0 inside, 0 on and > 0 outside the surface).

@@ -7,10 +7,10 @@ import math
 import numpy as np
 import pytest
 
-from planner import quality
-from planner.quality import hull_task_scale, wrench_hull
-from planner.task_wrench import joint_push_ok
-from planner.wrench import contact_wrenches, friction_cone_wrenches
+from planner.quality import metrics as quality
+from planner.quality.metrics import hull_task_scale, wrench_hull
+from planner.quality.task_wrench import joint_push_ok
+from planner.quality.wrench import contact_wrenches, friction_cone_wrenches
 
 
 def _sphere_points(rng, n):

@@ -7,10 +7,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from planner.criteria import contact_model, evaluate, grasp_wrenches
+from planner.criteria.evaluate import contact_model, evaluate, grasp_wrenches
 from planner.plan import sample_jobs
-from planner.quality import epsilon_hull, wrench_hull
-from planner.simulate import Simulator
+from planner.quality.metrics import epsilon_hull, wrench_hull
+from planner.closing.simulate import Simulator
 
 from .workspace import SPRAY_SPEC, problem_of
 
@@ -53,7 +53,7 @@ def test_fast_and_reference_paths_agree_on_the_examples(name, spec):
 def test_fast_and_reference_paths_agree_on_random_wrenches():
     """Random grasps of 3 to 12 point contacts on a unit sphere (8-edge cones, mu 0.2 to
     1), with and without force closure."""
-    from planner.wrench import contact_wrenches
+    from planner.quality.wrench import contact_wrenches
 
     rng = np.random.default_rng(7)
     closures = 0

@@ -13,7 +13,7 @@ import trimesh
 from scipy.spatial.transform import Rotation
 
 from planner import collision as col
-from planner import contact_geometry as cg
+from planner.contacts import geometry as cg
 
 ICOSPHERE = trimesh.creation.icosphere(subdivisions=3, radius=1.0)
 # Icosphere faces lie up to ~0.01 m inside the unit sphere, and a facet's

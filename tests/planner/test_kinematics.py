@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from planner.kinematics import (chain_joints, clip_to_limits, joint_axis, joint_values, kinematic_tree,
+from planner.problem.kinematics import (chain_joints, clip_to_limits, joint_axis, joint_values, kinematic_tree,
                                 link_poses, mimic_followers, path_to_root, subtree_links, update_poses)
 
 from .workspace import analysis_of

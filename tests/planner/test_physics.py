@@ -12,8 +12,8 @@ import pytest
 from planner.physics import replay
 from planner.physics.validate import validate_grasp
 from planner.plan import plan
-from planner.problem import ChoiceModel
-from planner.result import PhysicsResult, from_json, to_json
+from planner.problem.model import ChoiceModel
+from planner.results.result import PhysicsResult, from_json, to_json
 
 from .workspace import SPRAY_SPEC, analysis_of, problem_of
 
@@ -135,7 +135,7 @@ def test_an_object_without_mass_is_not_replayed_and_says_why(tmp_path):
     import shutil
 
     from gddl_lang.analysis import analyze
-    from planner.problem import build_problem
+    from planner.problem.build import build_problem
 
     from .workspace import EXAMPLES
     for name in ("mug", "hands"):

@@ -10,7 +10,7 @@ import pytest
 from gddl_cli.main import main
 from planner.plan import PlanCancelled, PlanError, plan, rank, run_jobs, sample_jobs
 from planner.settings import Settings
-from planner.result import read_json, write_json
+from planner.results.result import read_json, write_json
 
 from .workspace import SPRAY_SPEC, analysis_of, problem_of, spray_problem, spray_workspace
 

@@ -12,9 +12,10 @@ from scipy.spatial.transform import Rotation
 from gddl_lang.analysis import analyze
 from gddl_lang.urdf import load as load_urdf
 from planner import collision as col
-from planner.problem import (DEFAULT_FRICTION, Problem, ProblemError, build_problem, find_specification,
-                             link_parts, rpy_matrix, specification_errors)
-from planner.contacts import regions_containing
+from planner.problem.model import DEFAULT_FRICTION, Problem, ProblemError
+from planner.problem.build import build_problem, find_specification, specification_errors
+from planner.problem.geometry import link_parts, rpy_matrix
+from planner.contacts.finder import regions_containing
 
 from .workspace import SPRAY_SPEC, analysis_of, spray_problem, spray_workspace
 

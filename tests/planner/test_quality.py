@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from planner.quality import (
+from planner.quality.metrics import (
     degeneracy_reason,
     epsilon_quality,
     force_closure,
@@ -15,7 +15,7 @@ from planner.quality import (
     volume_quality,
     wrench_hull,
 )
-from planner.wrench import friction_cone_wrenches
+from planner.quality.wrench import friction_cone_wrenches
 
 CROSS_POLYTOPE = np.vstack([np.eye(6), -np.eye(6)])  # +-e_i in R^6
 TETRAHEDRON = np.array([[1, 1, 1], [1, -1, -1], [-1, 1, -1], [-1, -1, 1]]) / math.sqrt(3)

@@ -1,4 +1,4 @@
-"""planner.render: a headless PNG of a grasp that is valid, of reasonable size and not blank."""
+"""planner.results.render: a headless PNG of a grasp that is valid, of reasonable size and not blank."""
 from __future__ import annotations
 
 import subprocess
@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from matplotlib.image import imread
 
-from planner.render import render_grasp
+from planner.results.render import render_grasp
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
@@ -61,7 +61,7 @@ def test_no_contacts_and_overwrite(tmp_path):
 
 
 def test_headless_in_a_fresh_interpreter(tmp_path):
-    code = ("import os; os.environ.pop('DISPLAY', None); import numpy as np; from planner.render import render_grasp; "
+    code = ("import os; os.environ.pop('DISPLAY', None); import numpy as np; from planner.results.render import render_grasp; "
             f"render_grasp({str(tmp_path / 'g.png')!r}, [('sphere', np.eye(4), (0.05,))], [], "
             "np.array([[0.05, 0, 0]]), np.array([[-1.0, 0, 0]]), 0.5, 't'); "
             "import matplotlib; assert 'matplotlib.pyplot' not in __import__('sys').modules")

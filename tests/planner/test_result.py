@@ -1,4 +1,4 @@
-"""planner.result: the gddl-plan/1 JSON form round-trips and carries the pose views."""
+"""planner.results.result: the gddl-plan/1 JSON form round-trips and carries the pose views."""
 from __future__ import annotations
 
 import json
@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from planner.result import (SCHEMA, Contact, CriterionResult, GraspResult, PlanResult, from_json,
+from planner.results.result import (SCHEMA, Contact, CriterionResult, GraspResult, PlanResult, from_json,
                             read_json, to_json, write_json)
 
 

@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from planner.sampling import SamplerSpec, ValueSpec, sample_approaches, sample_values
+from planner.sampling.samplers import SamplerSpec, ValueSpec, sample_approaches, sample_values
 
 from .workspace import spray_problem, verified_wrist
 

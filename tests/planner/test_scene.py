@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from planner.plan import plan
-from planner.scene import hand_parts, scene_json
+from planner.results.scene import hand_parts, scene_json
 
 from .workspace import analysis_of, problem_of
 

@@ -9,10 +9,10 @@ import pytest
 
 from gddl_lang.analysis import analyze, standard_quantity
 from gddl_cli.main import main
-from planner.criteria import rigid_group
-from planner.kinematics import kinematic_tree
+from planner.criteria.evaluate import rigid_group
+from planner.problem.kinematics import kinematic_tree
 from planner.plan import PlanError, plan
-from planner.result import read_json
+from planner.results.result import read_json
 from planner.settings import Settings, make_settings
 
 from .workspace import EXAMPLES, SPRAY_SPEC, spray_workspace

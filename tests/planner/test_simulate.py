@@ -9,10 +9,10 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from planner import collision as col
-from planner.problem import Part, PlacedPart
-from planner.sampling import ApproachPose
-from planner.obstacles import Obstacles, sphere_cover, surface_samples
-from planner.simulate import Settings, Simulator
+from planner.problem.model import Part, PlacedPart
+from planner.sampling.samplers import ApproachPose
+from planner.problem.obstacles import Obstacles, sphere_cover, surface_samples
+from planner.closing.simulate import Settings, Simulator
 
 from .workspace import problem_of, spray_problem, verified_wrist
 

@@ -1,4 +1,4 @@
-"""planner.task_wrench: task wrench spaces from GDDL motions and gravity, analytically;
+"""planner.quality.task_wrench: task wrench spaces from GDDL motions and gravity, analytically;
 and the joint-push check on a trigger-like geometry."""
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from gddl_lang.analysis import analyze
-from planner.task_wrench import ACCELERATION_TIME, joint_push_ok, task_wrench_space, task_wrenches
+from planner.quality.task_wrench import ACCELERATION_TIME, joint_push_ok, task_wrench_space, task_wrenches
 
 HEADER = """
 o: Point
@@ -57,7 +57,7 @@ def test_nothing_asked_is_empty(tmp_path):
 def test_gravity_only_is_one_wrench_holding_the_weight(tmp_path):
     analysis, p = _task(tmp_path, "", "0 m.s^-2, 0 m.s^-2, -9.81 m.s^-2", "")
     w = task_wrenches(analysis, p, 1.0, ZERO, 1.0, I4)
-    # the grasp must apply -m g (the GWS convention of planner.wrench)
+    # the grasp must apply -m g (the GWS convention of planner.quality.wrench)
     np.testing.assert_allclose(w, [[0, 0, 9.81, 0, 0, 0]])
 
 

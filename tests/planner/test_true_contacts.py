@@ -10,7 +10,7 @@ import pytest
 
 from gddl_lang.analysis import analyze
 from planner.plan import plan
-from planner.result import from_json, to_json
+from planner.results.result import from_json, to_json
 
 from .meshify import REPO, meshed_copy
 from .urdf_geometry import Robot
@@ -69,8 +69,8 @@ def test_closing_stops_only_where_a_link_touches():
     within the closing tolerance (no stop short of contact), and no link penetrates."""
     from planner import collision as col
     from planner.plan import sample_jobs
-    from planner.problem import build_problem
-    from planner.simulate import Simulator
+    from planner.problem.build import build_problem
+    from planner.closing.simulate import Simulator
     analysis = analyze([str(REPO / "examples" / "mug"), str(REPO / "examples" / "hands")])
     problem = build_problem(analysis, "mug.gripper_carry_mug")
     sim = Simulator(problem)

@@ -12,8 +12,9 @@ import pytest
 
 from gddl_lang.analysis import analyze
 from planner.plan import PlanCancelled, plan
-from planner.problem import Problem, build_problem
-from planner.result import to_json
+from planner.problem.model import Problem
+from planner.problem.build import build_problem
+from planner.results.result import to_json
 
 from .workspace import EXAMPLES, SPRAY_SPEC, analysis_of, problem_of
 

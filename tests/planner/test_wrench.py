@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from planner.wrench import friction_cone_wrenches
+from planner.quality.wrench import friction_cone_wrenches
 
 
 def _random_contacts(rng, n):

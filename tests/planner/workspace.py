@@ -12,7 +12,9 @@ from pathlib import Path
 import numpy as np
 
 from gddl_lang.analysis import analyze
-from planner.problem import Problem, build_problem, rpy_matrix
+from planner.problem.model import Problem
+from planner.problem.build import build_problem
+from planner.problem.geometry import rpy_matrix
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = ROOT / "examples"

@@ -7,12 +7,12 @@ contact is found from the geometry of the touching region:
 * **Candidates**: points on the object surface within the threshold of the hand
   element.  On a primitive object: the hand element's surface samples (about
   ``SURFACE_SPACING`` apart; primitives analytically, meshes on their faces) projected
-  onto the object's exact surface (``planner.contact_geometry``), kept where the
+  onto the object's exact surface (``planner.contacts.geometry``), kept where the
   sample is within the threshold, and the object's own surface samples near the
   hand element, kept where the hand element is within the threshold.  On a mesh object: samples of the object faces near
   the hand element, kept where the hand element (primitive or mesh) is within the
   threshold.  FCL's nearest point is always the first candidate.
-* **Region**: ``planner.contact_region`` tells a point, a line or a face contact
+* **Region**: ``planner.contacts.region`` tells a point, a line or a face contact
   from the candidates and picks the points that stand for it (the nearest point; the
   two ends; the polygon's vertices), each with the object's inward normal there.
 
@@ -30,11 +30,11 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from planner import collision as col
-from planner import contact_geometry as cg
-from planner.contact_region import region_vertices
-from planner.obstacles import SURFACE_SPACING, Obstacles, point_distance, surface_samples
-from planner.problem import PlacedPart, Region
-from planner.result import Contact
+from planner.contacts import geometry as cg
+from planner.contacts.region import region_vertices
+from planner.problem.obstacles import SURFACE_SPACING, Obstacles, point_distance, surface_samples, triangle_samples
+from planner.problem.model import Region
+from planner.results.result import Contact
 
 
 REGION_BAND = 1e-4               # m: a region's points lie within this of its closest gap
@@ -45,7 +45,7 @@ EDGE_REACH = 2 * SURFACE_SPACING    # m: an edge point takes the normal of a smo
 class ContactFinder:
     """Contacts of one simulator's hand elements with its object (see module doc).
 
-    ``sim`` is the ``planner.simulate.Simulator`` (its parts, surface samples,
+    ``sim`` is the ``planner.closing.simulate.Simulator`` (its parts, surface samples,
     obstacles, settings, FCL object cache, bounds and counters)."""
 
     def __init__(self, sim) -> None:
@@ -210,7 +210,7 @@ class ContactFinder:
         local_faces = faces[np.linalg.norm(centroids - center, axis=1) <= part.radius + threshold + radii]
         if len(local_faces) == 0:
             local_faces = faces
-        samples, owner = cg.triangle_samples(vertices, local_faces, SURFACE_SPACING)
+        samples, owner = triangle_samples(vertices, local_faces, SURFACE_SPACING)
         inside = np.linalg.norm(samples - center, axis=1) <= part.radius + threshold
         samples, owner = samples[inside], owner[inside]
         tri = vertices[local_faces]

@@ -17,8 +17,7 @@ from typing import Callable
 import numpy as np
 
 from planner import collision as col
-from planner.contact_geometry import triangle_samples
-from planner.problem import Part, PlacedPart
+from planner.problem.model import Part, PlacedPart
 
 SURFACE_SPACING = 0.001    # m, grid of hand surface points for contact regions
 MAX_SURFACE_SAMPLES = 20000  # per element: a mesh hand element is sampled at most this densely
@@ -244,3 +243,26 @@ def surface_samples(part: Part, spacing: float = SURFACE_SPACING) -> np.ndarray 
         return None
     return local @ part.origin[:3, :3].T + part.origin[:3, 3]
 
+
+def triangle_samples(vertices: np.ndarray, faces: np.ndarray, spacing: float,
+                     max_divisions: int = 24) -> tuple[np.ndarray, np.ndarray]:
+    """Points on the faces of a mesh about ``spacing`` m apart (each face's vertices,
+    edges and a barycentric grid, at most ``max_divisions`` along an edge) and, per
+    point, the index of its face: (k, 3) and (k,)."""
+    v = np.asarray(vertices, dtype=float)
+    f = np.asarray(faces)
+    tri = v[f]
+    longest = np.linalg.norm(tri - np.roll(tri, 1, axis=1), axis=2).max(axis=1)
+    divisions = np.clip(np.ceil(longest / spacing), 1, max_divisions).astype(int)
+    points, owners = [], []
+    for n in np.unique(divisions):
+        i, j = np.meshgrid(np.arange(n + 1), np.arange(n + 1), indexing="ij")
+        mask = i + j <= n
+        weights = np.stack([i[mask], j[mask]], axis=1) / n                    # (g, 2)
+        chosen = np.nonzero(divisions == n)[0]
+        t = tri[chosen]
+        grid = (t[:, None, 0] + weights[None, :, 0:1] * (t[:, None, 1] - t[:, None, 0])
+                + weights[None, :, 1:2] * (t[:, None, 2] - t[:, None, 0]))
+        points.append(grid.reshape(-1, 3))
+        owners.append(np.repeat(chosen, len(weights)))
+    return np.concatenate(points), np.concatenate(owners)

@@ -1,6 +1,6 @@
 """Evaluation of a simulated grasp against every criterion of every primitive task.
 
-Per candidate the grasp wrench space is built **once** (``planner.quality.wrench_hull``)
+Per candidate the grasp wrench space is built **once** (``planner.quality.metrics.wrench_hull``)
 from the pyramidal friction cones of its contacts (``edges`` per cone, default 8;
 friction per object link from the problem; torques about the object's centre of mass,
 scaled by 1 / object max radius), and every wrench criterion reads that hull:
@@ -10,7 +10,7 @@ scaled by 1 / object max radius), and every wrench criterion reads that hull:
 * ``EpsilonQuality`` / ``VolumeQuality``: Ferrari-Canny epsilon / GWS volume; passed
   when at least the GDDL threshold, or, without a threshold, when positive.
 * ``TaskWrenchSpace``: the largest scale of the task's wrench space
-  (``planner.task_wrench``: motions, forces, gravity) that fits in the GWS, i.e. the
+  (``planner.quality.task_wrench``: motions, forces, gravity) that fits in the GWS, i.e. the
   task is resisted with a total normal force of 1 / scale N; passed when at least the
   threshold, or, without one, when positive.  No task wrench at all gives inf.
 * ``RegionUsage``, one result per region (criterion ``RegionUsage(Region: Usage)``):
@@ -20,7 +20,7 @@ scaled by 1 / object max radius), and every wrench criterion reads that hull:
   hint raises the grasp's score.  Value: contacts (or hand links) on the region.
 * ``JointPush`` (planner check, for a ``JointActivationTask``): some contact on the
   joint's child link can turn the joint in the stated direction inside its friction
-  cone (``planner.task_wrench.joint_push_ok``).
+  cone (``planner.quality.task_wrench.joint_push_ok``).
 
 A grasp passes when it passes every criterion.  Its score ranks grasps: the number of
 hints used plus epsilon / (1 + epsilon), so a used hint outweighs any quality
@@ -33,13 +33,13 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from planner.kinematics import joint_axis
-from planner.problem import ChoiceModel, Problem, Region, TaskModel
-from planner.quality import HullResult, epsilon_hull, hull_task_scale, wrench_hull
-from planner.result import Contact, CriterionResult
-from planner.simulate import Simulation, Simulator
-from planner.task_wrench import joint_push_ok, task_wrench_space
-from planner.wrench import contact_wrenches
+from planner.problem.kinematics import joint_axis
+from planner.problem.model import ChoiceModel, Problem, Region, TaskModel
+from planner.quality.metrics import HullResult, epsilon_hull, hull_task_scale, wrench_hull
+from planner.results.result import Contact, CriterionResult
+from planner.closing.simulate import Simulation, Simulator
+from planner.quality.task_wrench import joint_push_ok, task_wrench_space
+from planner.quality.wrench import contact_wrenches
 
 DEFAULT_EDGES = 8
 _FACET_CRITERIA = ("VolumeQuality", "TaskWrenchSpace")    # they read the full hull
@@ -61,7 +61,7 @@ class Evaluation:
 def grasp_wrenches(problem: Problem, contacts: tuple[Contact, ...], edges: int = DEFAULT_EDGES,
                    model: str = "point") -> np.ndarray:
     """Primitive contact wrenches (k, 6) of ``contacts`` (object frame) under the contact
-    ``model`` (``planner.wrench.contact_wrenches``); a soft finger's torsional
+    ``model`` (``planner.quality.wrench.contact_wrenches``); a soft finger's torsional
     coefficient is (2/3) mu a for its contact radius a (uniform pressure on a disk)."""
     if not contacts:
         return np.zeros((0, 6))

@@ -7,9 +7,9 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from planner.kinematics import link_poses
-from planner.problem import Part, Problem
-from planner.result import GraspResult
+from planner.problem.kinematics import link_poses
+from planner.problem.model import Part, Problem
+from planner.results.result import GraspResult
 
 Posed = tuple[str, str, np.ndarray, tuple]      # (link or region name, kind, pose (4, 4), dimensions)
 

@@ -6,7 +6,7 @@ pyramid with ``edges`` edge forces ``f_k = n + mu (cos t_k t1 + sin t_k t2)``,
 ``t_k = 2 pi k / edges``, each with unit normal component.  The grasp wrench
 space of Ferrari & Canny (1992) is the convex hull of the wrenches
 ``(f_k, torque_scale * (p - c) x f_k)`` of all contacts (see
-``planner.quality``).
+``planner.quality.metrics``).
 
 Contact models (``contact_wrenches``, one per contact):
 

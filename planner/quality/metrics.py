@@ -1,7 +1,7 @@
 """Wrench-space grasp quality: force closure, epsilon, volume, task scale.
 
 The grasp wrench space (GWS) is the convex hull of the primitive contact
-wrenches from ``planner.wrench`` -- the L1 GWS of Ferrari & Canny (1992),
+wrenches from ``planner.quality.wrench`` -- the L1 GWS of Ferrari & Canny (1992),
 i.e. the wrenches a grasp can apply with unit total normal force.  Qhull
 (``scipy.spatial.ConvexHull``) describes it by facets ``a . x <= b`` with
 unit outward normals ``a``; the origin is strictly inside iff every ``b > 0``.
@@ -9,7 +9,7 @@ unit outward normals ``a``; the origin is strictly inside iff every ``b > 0``.
 * force closure: origin strictly inside the GWS (Mishra et al. 1987;
   Ferrari & Canny 1992).
 * epsilon: radius of the largest origin-centred ball inside the GWS,
-  ``min b`` (Ferrari & Canny 1992), in wrench units (see planner.wrench).
+  ``min b`` (Ferrari & Canny 1992), in wrench units (see planner.quality.wrench).
 * volume: 6-D volume of the GWS (Miller & Allen 1999).
 * task wrench scale: largest ``s`` with ``s * w`` in the GWS for every task
   wrench ``w`` (task wrench space criterion, cf. Borst et al. 2004).

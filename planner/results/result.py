@@ -6,7 +6,7 @@ the object's URDF root link), the final joint values, the contacts and, for ever
 primitive task and criterion, a value and a verdict with the reason of a failure.
 
 Units: SI throughout (metres, radians, seconds); wrench-space values in the units of
-``planner.wrench`` (unit normal force, torques scaled by 1 / object radius).
+``planner.quality.wrench`` (unit normal force, torques scaled by 1 / object radius).
 
 JSON cannot hold non-finite numbers, so ``inf``, ``-inf`` and ``nan`` are written as the
 strings ``"Infinity"``, ``"-Infinity"`` and ``"NaN"`` and read back as floats.

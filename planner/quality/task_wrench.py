@@ -3,9 +3,9 @@
 Conventions (thesis 5.4, "Wrench-based grasp evaluation"):
 
 * **Sign.** A task wrench is a wrench the grasp must *apply to the object*, the same
-  convention as the grasp wrench space of ``planner.wrench`` (contact forces pushing on
+  convention as the grasp wrench space of ``planner.quality.wrench`` (contact forces pushing on
   the object). So the rows can be passed as they are to
-  ``planner.quality.task_wrench_scale(gws, tws)``. Gravity ``g`` therefore gives
+  ``planner.quality.metrics.task_wrench_scale(gws, tws)``. Gravity ``g`` therefore gives
   ``-m g`` (the grasp carries the weight: ``g = (0, 0, -9.81)`` gives ``(0, 0, +9.81 m)``).
 * **Force axes** (``xt: force 10 N``, ``axt: force 0.2 N.m``): in the task frame
   formalism the object exerts the stated force or torque on its environment along that

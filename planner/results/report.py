@@ -5,7 +5,7 @@ import math
 from collections import Counter
 from typing import Any
 
-from planner.result import GraspResult, PlanResult
+from planner.results.result import GraspResult, PlanResult
 
 
 def _value(g: GraspResult, *names: str) -> float | None:

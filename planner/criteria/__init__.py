@@ -1,0 +1,1 @@
+"""Criteria: every criterion of every primitive task, with its value and verdict."""

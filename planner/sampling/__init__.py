@@ -1,0 +1,1 @@
+"""Sampling: approach poses around the object (thesis algorithm 1, line 2)."""
