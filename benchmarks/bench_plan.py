@@ -40,11 +40,15 @@ def child(root: str, samples: int, seed: int) -> None:
     """One timed plan with the planner under ``root``; prints its figures as JSON."""
     sys.path.insert(0, root)
     from gddl_lang.analysis import analyze
-    from planner.criteria import evaluate as criteria
-    from planner.closing import simulate
     from planner import plan as planning
     from planner.plan import plan
-    from planner.problem.build import build_problem
+    try:        # this tree's layout by stage
+        from planner.closing import simulate
+        from planner.criteria import evaluate as criteria
+        from planner.problem.build import build_problem
+    except ImportError:     # 71f1228's flat planner
+        from planner import criteria, simulate
+        from planner.problem import build_problem
 
     spent = dict.fromkeys(STEPS, 0.0)
 

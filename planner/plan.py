@@ -35,7 +35,6 @@ import numpy as np
 
 from planner.criteria.evaluate import DEFAULT_EDGES, evaluate
 from planner.problem.model import ChoiceModel, Problem, ProblemError
-from planner.problem.build import build_problem
 from planner.results.result import GraspResult, PlanResult, SampleFailure
 from planner.sampling.samplers import ApproachPose, sample_approaches
 from planner.settings import Settings
@@ -88,6 +87,9 @@ def plan(analysis, spec_name: str, samples: int = 100, seed: int = 0, workers: i
     if settings.problems():
         raise PlanError(ProblemError(spec_name, "; ".join(settings.problems())))
     if problem is None:
+        # imported here: a spawned worker unpickles its runner from this module and
+        # would otherwise import the whole language core (pint: about 0.2 s per worker)
+        from planner.problem.build import build_problem
         built = build_problem(analysis, spec_name)
         if isinstance(built, ProblemError):
             raise PlanError(built)

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import multiprocessing
 import queue
+import threading
 from typing import Callable, Iterator, Sequence
 
 from threadpoolctl import threadpool_limits
@@ -47,10 +48,16 @@ def run_chunks(make_runner: Callable[[], object], run_chunk: Callable[[object, C
     # One BLAS thread per process: OpenBLAS's own threads on top of the processes
     # oversubscribe the cores and spin (twice the CPU time for the same work).
     limits = threadpool_limits(limits=1, user_api="blas")
+    # A spawned child reads its arguments (the pickled problem, ~200 kB) only once its
+    # interpreter has imported the planner, so start() blocks on the full pipe for most
+    # of a second: start spawned children from a thread and plan meanwhile.  Forked
+    # children start at once, and forking beside a running thread could copy a held lock.
+    starter = threading.Thread(target=_start, args=(children, started), daemon=True)
     try:
-        for child in children:
-            child.start()
-            started.append(child)
+        if ctx.get_start_method() == "fork":
+            _start(children, started)
+        else:
+            starter.start()
         while True:
             k = _claim(counter, claims, len(chunks), _MINE)
             if k is None:
@@ -65,12 +72,20 @@ def run_chunks(make_runner: Callable[[], object], run_chunk: Callable[[object, C
                 done.add(k)
                 yield run_here(chunks[k])
     finally:
+        if starter.is_alive():
+            starter.join()
         for child in started:
             if child.is_alive():
                 child.terminate()
             child.join(timeout=5)
         results.close()
         limits.restore_original_limits()
+
+
+def _start(children, started: list) -> None:
+    for child in children:
+        child.start()
+        started.append(child)
 
 
 def _claim(counter, claims, n: int, who: int) -> int | None:
