@@ -9,7 +9,7 @@ from pathlib import Path
 from gddl_lang.analysis import analyze
 from gddl_lang.diagnostics import ERROR
 
-from .diagnostic_text import as_json, format_text, related_lines
+from .diagnostic_text import format_text, related_lines
 from .package_path import add_package_path_argument, package_path
 
 
@@ -29,7 +29,7 @@ def run(args) -> int:
     analysis = analyze(args.paths, package_path=package_path(args))
     diags = list(analysis.diagnostics)
     if args.format == "json":
-        json.dump([as_json(d) for d in diags], sys.stdout, indent=2)
+        json.dump([d.as_json() for d in diags], sys.stdout, indent=2)
         sys.stdout.write("\n")
     else:
         for d in diags:

@@ -27,11 +27,3 @@ def related_lines(d: Diagnostic) -> list[str]:
     """The indented `note:` lines of a diagnostic's related spans."""
     return [f"    {display_path(r.span.path)}:{r.span.line + 1}:{r.span.col + 1}: note: {r.message}"
             for r in d.related]
-
-
-def as_json(d: Diagnostic) -> dict:
-    s = d.span
-    return {"path": s.path, "line": s.line + 1, "column": s.col + 1, "end_line": s.end_line + 1,
-            "end_column": s.end_col + 1, "severity": d.severity, "code": d.code, "message": d.message,
-            "related": [{"path": r.span.path, "line": r.span.line + 1, "column": r.span.col + 1,
-                         "message": r.message} for r in d.related]}

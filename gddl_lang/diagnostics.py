@@ -71,3 +71,12 @@ class Diagnostic:
 
     def sort_key(self) -> tuple:
         return (self.span.path, self.span.start, self.code, self.message)
+
+    def as_json(self) -> dict:
+        """As `gddl check --format json` writes it (1-based lines and columns)."""
+        s = self.span
+        return {"path": s.path, "line": s.line + 1, "column": s.col + 1, "end_line": s.end_line + 1,
+                "end_column": s.end_col + 1, "severity": self.severity, "code": self.code,
+                "message": self.message,
+                "related": [{"path": r.span.path, "line": r.span.line + 1, "column": r.span.col + 1,
+                             "message": r.message} for r in self.related]}

@@ -95,22 +95,15 @@ def plan(analysis, spec_name: str, samples: int = 100, seed: int = 0, workers: i
             raise PlanError(built)
         problem = built
     t_problem = time.perf_counter() - start
-    used = {**settings.as_json(), "contact_model_used": problem.contact_model or settings.contact_model,
-            "contact_radius": problem.contact_radius}
     t0 = time.perf_counter()
     jobs = sample_jobs(problem, samples, seed)
-    t_sampling = time.perf_counter() - t0
-    totals = {"problem": t_problem, "sampling": t_sampling, "kinematics": 0.0, "collision": 0.0,
-              "hull": 0.0, "simulate": 0.0, "evaluate": 0.0, "queries": 0.0, "objects": 0.0}
+    totals = empty_timings(t_problem, time.perf_counter() - t0)
     graded: list[tuple[int, GraspResult]] = []
     failures: list[SampleFailure] = []
 
     def result() -> PlanResult:
-        timings = dict(totals)
-        timings["total"] = time.perf_counter() - start
-        return PlanResult(problem.specification, problem.hand.qname, problem.object.qname, samples, seed,
-                          len(graded), rank(graded), timings, used,
-                          tuple(sorted(failures, key=lambda f: f.sample)))
+        return assemble(problem, settings, samples, seed, graded, failures, totals,
+                        time.perf_counter() - start)
 
     done = 0
     if workers <= 1 or len(jobs) <= CHUNK:
@@ -173,6 +166,24 @@ def run_jobs(problem: Problem, settings: Settings, jobs: Sequence[_Job]
     of every chunk; the result is that of ``plan`` with the same samples and seed."""
     graded, failures, stats, _ = _run_with(_Runner(problem, settings, settings.cone_edges), jobs)
     return graded, failures, stats
+
+
+def empty_timings(problem: float, sampling: float) -> dict[str, float]:
+    """A plan's timings before any sample ran (seconds; ``queries``, ``objects`` counts)."""
+    return {"problem": problem, "sampling": sampling, "kinematics": 0.0, "collision": 0.0,
+            "hull": 0.0, "simulate": 0.0, "evaluate": 0.0, "queries": 0.0, "objects": 0.0}
+
+
+def assemble(problem: Problem, settings: Settings, samples: int, seed: int,
+             graded: Sequence[tuple[int, GraspResult]], failures: Sequence[SampleFailure],
+             timings: dict[str, float], total: float) -> PlanResult:
+    """The plan's result from its graded grasps and failures, in whatever order their
+    chunks came (local workers or a Dask cluster); ``total`` is the wall time (s)."""
+    used = {**settings.as_json(), "contact_model_used": problem.contact_model or settings.contact_model,
+            "contact_radius": problem.contact_radius}
+    return PlanResult(problem.specification, problem.hand.qname, problem.object.qname, samples, seed,
+                      len(graded), rank(graded), {**timings, "total": total}, used,
+                      tuple(sorted(failures, key=lambda f: f.sample)))
 
 
 def rank(graded: Sequence[tuple[int, GraspResult]]) -> tuple[GraspResult, ...]:

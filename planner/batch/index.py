@@ -73,20 +73,11 @@ def planned(result: PlanResult, inputs: str, reused: bool = False) -> Entry:
                  {k: float(v) for k, v in result.timings.items()}, reused)
 
 
-def diagnostic_json(d: Diagnostic) -> dict[str, Any]:
-    """A diagnostic as ``gddl check --format json`` writes it (1-based lines, columns)."""
-    s = d.span
-    return {"path": s.path, "line": s.line + 1, "column": s.col + 1, "end_line": s.end_line + 1,
-            "end_column": s.end_col + 1, "severity": d.severity, "code": d.code, "message": d.message,
-            "related": [{"path": r.span.path, "line": r.span.line + 1, "column": r.span.col + 1,
-                         "message": r.message} for r in d.related]}
-
-
 def refused(specification: str, inputs: str, samples: int, seed: int, reason: str,
             diagnostics: tuple[Diagnostic, ...]) -> Entry:
     """The entry of a specification that cannot be planned."""
     return Entry(specification, "refused", inputs, samples, seed, reason=reason,
-                 diagnostics=tuple(diagnostic_json(d) for d in diagnostics))
+                 diagnostics=tuple(d.as_json() for d in diagnostics))
 
 
 def _json_number(x: float | None) -> float | str | None:

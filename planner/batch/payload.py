@@ -2,55 +2,24 @@
 
 Workers need no shared file system and read no file: the problem (object and hand
 geometry, meshes included, the analysed model its criteria look up) is pickled on the
-client.  FCL objects cannot be pickled, so each ``Geometry`` travels as what built it
-(kind and dimensions, or a mesh's vertices and faces) and each ``CollisionObject`` as
-its geometry and pose; the worker rebuilds them with ``planner.collision``'s own
-constructors, so its queries are those of the client.  Pickle's memo keeps a geometry
-shared by several objects shared (one BVH per mesh, as on the client).
+client as any copy of it is (``Problem.__reduce__`` sends a portable analysis; FCL
+geometry and objects travel as what built them, ``planner.collision``), so a worker's
+queries are those of the client.
 
 A worker must run the same ``gddl`` version as the client (classes travel by name).
 """
 from __future__ import annotations
 
 import hashlib
-import io
 import pickle
 import threading
-from types import MappingProxyType
 
-from planner import collision as col
 from planner.problem.model import Problem
-
-_PRIMITIVES = {"box": lambda d: col.box(d), "sphere": lambda d: col.sphere(*d),
-               "cylinder": lambda d: col.cylinder(*d), "cone": lambda d: col.cone(*d)}
-
-
-def _geometry(kind: str, dimensions: tuple[float, ...], vertices, faces) -> col.Geometry:
-    if kind == "mesh":
-        return col.mesh(vertices, faces)
-    return _PRIMITIVES[kind](dimensions)
-
-
-def _proxy(items: dict) -> MappingProxyType:
-    return MappingProxyType(items)
-
-
-class _Pickler(pickle.Pickler):
-    def reducer_override(self, obj):
-        if isinstance(obj, col.Geometry):
-            return _geometry, (obj.kind, obj.dimensions, obj._vertices, obj._faces)
-        if isinstance(obj, col.CollisionObject):
-            return col.collision_object, (obj.geometry, obj.pose)
-        if isinstance(obj, MappingProxyType):
-            return _proxy, (dict(obj),)
-        return NotImplemented
 
 
 def dump_problem(problem: Problem) -> bytes:
     """``problem`` as bytes for ``load_problem`` (a few hundred kB for the examples)."""
-    buffer = io.BytesIO()
-    _Pickler(buffer, protocol=pickle.HIGHEST_PROTOCOL).dump(problem)
-    return buffer.getvalue()
+    return pickle.dumps(problem, protocol=pickle.HIGHEST_PROTOCOL)
 
 
 def digest(data: bytes) -> str:

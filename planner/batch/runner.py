@@ -27,7 +27,7 @@ from planner.batch.cluster import Cluster, ClusterError
 from planner.batch.index import Entry, planned, read_index, refused, result_file, reusable, write_index
 from planner.batch.inputs import plan_inputs, workspace_digest
 from planner.batch.payload import digest, dump_problem
-from planner.plan import rank, sample_jobs
+from planner.plan import assemble, empty_timings, sample_jobs
 from planner.problem.model import Problem, ProblemError
 from planner.problem.build import build_problem
 from planner.results.result import PlanResult, write_json
@@ -109,17 +109,11 @@ def _absorb(p: _Pending, chunk: ChunkResult) -> None:
 
 def _result(p: _Pending, samples: int, seed: int, settings: Settings) -> PlanResult:
     """The plan's result as ``planner.plan.plan`` assembles it."""
-    problem = p.problem
-    used = {**settings.as_json(), "contact_model_used": problem.contact_model or settings.contact_model,
-            "contact_radius": problem.contact_radius}
-    timings = {"problem": p.build, "sampling": p.sampling, "kinematics": 0.0, "collision": 0.0, "hull": 0.0,
-               "simulate": 0.0, "evaluate": 0.0, "queries": 0.0, "objects": 0.0}
+    timings = empty_timings(p.build, p.sampling)
     for k, v in p.stats.items():
         timings[k] = timings.get(k, 0.0) + v
-    timings["total"] = p.build + time.perf_counter() - p.started
-    return PlanResult(problem.specification, problem.hand.qname, problem.object.qname, samples, seed,
-                      len(p.graded), rank(p.graded), timings, used,
-                      tuple(sorted(p.failures, key=lambda f: f.sample)))
+    return assemble(p.problem, settings, samples, seed, p.graded, p.failures, timings,
+                    p.build + time.perf_counter() - p.started)
 
 
 @dataclass(frozen=True)
