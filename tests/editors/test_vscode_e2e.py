@@ -114,6 +114,15 @@ def test_the_server_starts_and_the_file_is_highlighted_and_checked(page):
     open_file(page, "prototype.gddl")
     page.wait_for_selector(".statusbar-item:has-text('GDDL') .codicon-check")
     # TextMate and semantic tokens: the view lines carry several token colours
+    # (the grammar loads and tokenises asynchronously, after the check mark on a cold
+    # machine: wait for the colours, bounded by T)
+    colours = ("() => new Set([...document.querySelectorAll("
+               "'.monaco-editor.focused .view-line span span')]"
+               ".map(e => e.className).filter(c => c.startsWith('mtk'))).size")
+    try:
+        page.wait_for_function(f"({colours})() >= 4", timeout=T)
+    except Exception:
+        pass                      # the assertion below says what was there
     classes = page.eval_on_selector_all(".monaco-editor.focused .view-line span span",
                                         "els => [...new Set(els.map(e => e.className))]")
     assert len([c for c in classes if c.startswith("mtk")]) >= 4, classes
