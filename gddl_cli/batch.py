@@ -23,7 +23,6 @@ from gddl_cli.package_path import add_package_path_argument, package_path
 from gddl_cli.progress import progress_reporter
 from planner.batch.cluster import open_cluster
 from planner.batch.index import Entry
-from planner.batch.runner import BatchError, run_batch, select
 from gddl_cli.plan import _positive, add_settings_arguments, settings_from_args
 
 
@@ -65,6 +64,7 @@ def run(args) -> int:
 
 
 def _batch(args) -> int:
+    from planner.batch.runner import BatchError, run_batch, select    # SciPy: see gddl_cli.plan
     missing = [p for p in args.paths if not Path(p).exists()]
     if missing:
         print(f"gddl batch: no such file or folder: {', '.join(missing)}", file=sys.stderr)

@@ -19,7 +19,6 @@ from gddl_lang.files import output_problem
 
 from gddl_cli.progress import progress_reporter
 from planner.batch.cluster import ClusterError
-from planner.plan import PlanError, plan
 from planner.problem.model import Problem, ProblemError
 from planner.problem.build import build_problem, find_specification
 from planner.results.result import GraspResult, PlanResult, write_json
@@ -128,6 +127,9 @@ def _check_outputs(args) -> str | None:
 
 
 def _plan(args) -> int:
+    # imported here, as in gddl_cli.batch: the planner loads SciPy (~0.3 s), which
+    # `gddl check` and `gddl format` (and a spawned worker importing this CLI) do not need
+    from planner.plan import PlanError, plan
     missing = [p for p in args.paths if not Path(p).exists()]
     if missing:
         print(f"gddl plan: no such file or folder: {', '.join(missing)}", file=sys.stderr)

@@ -6,14 +6,16 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import Iterator, Mapping, Sequence, TypeVar
+from typing import TYPE_CHECKING, Iterator, Mapping, Sequence, TypeVar
 
 from . import model as m
 from .binder import Symbol, SymbolIndex
 from .diagnostics import ERROR, Diagnostic
 from .source import FileSyntax
-from .evaluate import UnitEvaluator
 from .standard_library import STDLIB_PATH, stdlib_units
+
+if TYPE_CHECKING:     # imported where used: it loads pint (~0.2 s), which a planner worker
+    from .evaluate import UnitEvaluator     # unpickling an analysis does not need
 
 T = TypeVar("T", bound=m.Decl)
 
@@ -80,4 +82,5 @@ def with_diagnostics(analysis: Analysis, extra: Sequence[Diagnostic]) -> Analysi
 
 def unit_evaluator(analysis: Analysis) -> UnitEvaluator:
     """A UnitEvaluator over `analysis`'s resolutions (for queries after the analysis)."""
+    from .evaluate import UnitEvaluator
     return UnitEvaluator(analysis.target, stdlib_units())

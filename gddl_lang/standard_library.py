@@ -11,8 +11,6 @@ from types import MappingProxyType
 from typing import Mapping
 
 from . import model as m
-from . import units as u
-from .evaluate import UnitEvaluator
 from .source import FileSyntax, parse_file
 
 STDLIB_PATH = str(Path(__file__).with_name("stdlib") / "units.gddl")
@@ -34,6 +32,10 @@ def standard_quantity(text: str) -> tuple[float, tuple[int, ...]] | str:
     ``0.2 mm``, ``5 deg``, ``1 m.s^-1``): its SI magnitude and dimension vector, or why
     it cannot be read (for settings given outside a .gddl file: command-line flags,
     editor settings)."""
+    # imported here: pint takes ~0.2 s to load, and a planner worker that unpickles an
+    # analysis (which imports this module for STDLIB_PATH) never evaluates units
+    from . import units as u
+    from .evaluate import UnitEvaluator
     match = re.fullmatch(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([A-Za-z_][\w.^-]*)?\s*", text or "")
     if match is None:
         return f"'{text}' is not a quantity (a number and a unit, e.g. 0.2mm)"

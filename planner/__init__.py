@@ -1,30 +1,7 @@
-"""Grasp planner: contacts, friction cones, wrench-space quality, collision.
-
-Collision queries (``planner.collision``, the only user of python-fcl) and
-analytic contact frames (``planner.contacts.geometry``) are imported from
-their modules; the numeric core is re-exported here.
+"""Grasp planner, by pipeline stage: ``problem`` (building), ``sampling``, ``closing``
+(approach and closing), ``contacts``, ``quality`` (wrenches and metrics), ``criteria``,
+``results``; ``physics`` validation and ``batch`` planning beside them; ``collision`` is
+the only user of python-fcl.  Import from the modules themselves: this package imports
+nothing, so that a command that needs one module (``gddl check`` reads the settings) does
+not load SciPy.
 """
-
-from planner.quality.metrics import (
-    HullResult,
-    degeneracy_reason,
-    epsilon_quality,
-    force_closure,
-    hull_task_scale,
-    task_wrench_scale,
-    volume_quality,
-    wrench_hull,
-)
-from planner.quality.wrench import friction_cone_wrenches
-
-__all__ = [
-    "HullResult",
-    "degeneracy_reason",
-    "epsilon_quality",
-    "force_closure",
-    "friction_cone_wrenches",
-    "hull_task_scale",
-    "task_wrench_scale",
-    "volume_quality",
-    "wrench_hull",
-]

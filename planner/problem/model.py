@@ -208,11 +208,13 @@ def portable_analysis(analysis):
     """The parts of an analysis the planner reads while it plans (declarations,
     resolutions, SI values), as a picklable ``Analysis``: pint values become their SI
     magnitudes (``si`` answers the same; ``value`` has no units), and the
-    diagnostics, timings and check results are left out."""
+    diagnostics, timings and check results are left out; the resolutions are a plain dict
+    (the workspace's per-file view would make a worker import the whole language core)."""
     if all(isinstance(v, _SI) for v in analysis.values.values()):
         return analysis
     return dataclasses.replace(
-        analysis, files=dict(analysis.files), robots=dict(analysis.robots), diagnostics=(), timings={},
+        analysis, files=dict(analysis.files), robots=dict(analysis.robots), resolved=dict(analysis.resolved),
+        diagnostics=(), timings={},
         extras={}, by_path={}, values={q: _SI(float(v.magnitude)) for q, v in analysis.values.items()})
 
 

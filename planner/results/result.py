@@ -21,7 +21,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from gddl_lang.files import write_atomic
 
@@ -252,6 +251,7 @@ def pose_json(pose: np.ndarray) -> dict[str, Any]:
     """A (4, 4) pose as ``matrix`` (row-major), ``position`` (m), ``quaternion_xyzw``
     (unit, w >= 0) and ``rpy`` (rad; rotations about the fixed x, y, z axes, so
     R = Rz(yaw) Ry(pitch) Rx(roll), as GDDL's RollPitchYawAngle)."""
+    from scipy.spatial.transform import Rotation   # here: SciPy's import costs ~0.3 s
     rotation = Rotation.from_matrix(pose[:3, :3])
     q = rotation.as_quat()                      # x, y, z, w
     if q[3] < 0:
