@@ -17,7 +17,6 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from gddl_lang.analysis import analyze
 from gddl_cli.package_path import add_package_path_argument, package_path
 
 from gddl_cli.progress import progress_reporter
@@ -64,6 +63,7 @@ def run(args) -> int:
 
 
 def _batch(args) -> int:
+    from gddl_lang.analysis import analyze
     from planner.batch.runner import BatchError, run_batch, select    # SciPy: see gddl_cli.plan
     missing = [p for p in args.paths if not Path(p).exists()]
     if missing:

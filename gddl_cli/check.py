@@ -6,7 +6,6 @@ import json
 import sys
 from pathlib import Path
 
-from gddl_lang.analysis import analyze
 from gddl_lang.diagnostics import ERROR
 
 from .diagnostic_text import format_text, related_lines
@@ -22,6 +21,7 @@ def add_parser(subparsers) -> None:
 
 
 def run(args) -> int:
+    from gddl_lang.analysis import analyze     # when run: see gddl_cli.plan._plan
     missing = [p for p in args.paths if not Path(p).exists()]
     if missing:
         print(f"gddl check: no such file or folder: {', '.join(missing)}", file=sys.stderr)

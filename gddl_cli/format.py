@@ -12,7 +12,6 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-from gddl_lang.analysis import discover
 from gddl_lang.files import ChangedOnDisk, write_atomic
 from gddl_lang.formatter import format_text
 from gddl_lang.paths import MAX_SOURCE_BYTES, Refused, read_bytes
@@ -45,6 +44,7 @@ class _Tally:
 
 
 def run(args) -> int:
+    from gddl_lang.analysis import discover     # when run: see gddl_cli.plan._plan
     paths = list(args.paths)
     use_stdin = args.stdin or paths == ["-"]
     if use_stdin and [p for p in paths if p != "-"]:

@@ -14,13 +14,11 @@ from pathlib import Path
 
 import numpy as np
 
-from gddl_lang.analysis import analyze
 from gddl_lang.files import output_problem
 
 from gddl_cli.progress import progress_reporter
 from planner.batch.cluster import ClusterError
 from planner.problem.model import Problem, ProblemError
-from planner.problem.build import build_problem, find_specification
 from planner.results.result import GraspResult, PlanResult, write_json
 from planner.settings import CONTACT_MODELS, Settings, make_settings
 
@@ -127,9 +125,12 @@ def _check_outputs(args) -> str | None:
 
 
 def _plan(args) -> int:
-    # imported here, as in gddl_cli.batch: the planner loads SciPy (~0.3 s), which
-    # `gddl check` and `gddl format` (and a spawned worker importing this CLI) do not need
+    # Imported when run, here and in every subcommand: a spawned plan worker imports this
+    # CLI as its main module, and would pay ~0.5 s for the language core (pint, textX)
+    # and SciPy before planning; `gddl check` needs no SciPy either.
+    from gddl_lang.analysis import analyze
     from planner.plan import PlanError, plan
+    from planner.problem.build import build_problem, find_specification
     missing = [p for p in args.paths if not Path(p).exists()]
     if missing:
         print(f"gddl plan: no such file or folder: {', '.join(missing)}", file=sys.stderr)

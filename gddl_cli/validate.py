@@ -14,11 +14,9 @@ import json
 import sys
 from pathlib import Path
 
-from gddl_lang.analysis import analyze
 from gddl_lang.files import output_problem
 
 from planner.problem.model import ProblemError
-from planner.problem.build import build_problem
 from planner.results.result import read_json, write_json
 
 from .package_path import add_package_path_argument, package_path
@@ -56,6 +54,8 @@ def _fail(message: str) -> int:
 
 
 def _run(args) -> int:
+    from gddl_lang.analysis import analyze     # when run: see gddl_cli.plan._plan
+    from planner.problem.build import build_problem
     missing = [p for p in [args.result, *args.paths] if not Path(p).exists()]
     if missing:
         return _fail(f"no such file or folder: {', '.join(missing)}")
