@@ -2,19 +2,23 @@
 and never analyse the workspace again; their plans are the serial plan."""
 from __future__ import annotations
 
+import functools
 import multiprocessing
 import os
 import pickle
 import shutil
 import signal
+import subprocess
+import sys
 
 import pytest
 
 from gddl_lang.analysis import analyze
-from planner.plan import PlanCancelled, plan
+from planner.plan import PlanCancelled, _Runner, plan
 from planner.problem.model import Problem
 from planner.problem.build import build_problem
 from planner.results.result import to_json
+from planner.settings import Settings
 
 from .workspace import EXAMPLES, SPRAY_SPEC, analysis_of, problem_of
 
@@ -37,6 +41,27 @@ def test_a_pickled_problem_plans_like_the_original(name, spec):
     copied = plan(copy.analysis, spec, samples=6, seed=0, problem=copy)
     assert original.candidates > 0
     assert without_timings(copied) == without_timings(original)
+
+
+def _modules_after(code: str, stdin: bytes = b"") -> set[str]:
+    """The modules a fresh interpreter has loaded after running ``code``."""
+    out = subprocess.run([sys.executable, "-c", code + "\nimport sys; print(' '.join(sys.modules))"],
+                         input=stdin, capture_output=True, check=True, timeout=120)
+    return set(out.stdout.decode().split())
+
+
+def test_a_spawned_worker_loads_only_what_planning_needs():
+    """What a spawned worker does before it plans: unpickle the problem (in a fresh
+    interpreter) and import the CLI (its main module, when `gddl plan` spawned it).
+    Neither loads the units (pint), the workspace or Dask; the CLI loads no SciPy."""
+    runner = functools.partial(_Runner, problem_of("spray_bottle", SPRAY_SPEC), Settings(), 8)
+    loaded = _modules_after("import pickle, sys; runner = pickle.loads(sys.stdin.buffer.read())()",
+                            pickle.dumps(runner))
+    assert {"planner.plan", "planner.problem.model", "scipy.spatial"} <= loaded
+    assert not loaded & {"pint", "gddl_lang.workspace", "gddl_lang.units", "dask"}
+    cli = _modules_after("import gddl_cli.main")
+    assert "gddl_cli.plan" in cli
+    assert not cli & {"pint", "scipy", "dask", "gddl_lang.workspace", "planner.plan"}
 
 
 @pytest.mark.parametrize("context", ["fork", "spawn"])
