@@ -48,9 +48,11 @@ def file_imports(fs: FileSyntax) -> Iterator[tuple[m.Import, RobotImport]]:
             yield imp, robot_import(fs.path, imp)
 
 
-def load(ri: RobotImport, package_path: tuple[str, ...] = ()) -> tuple[UrdfResult, m.UrdfRobot | None]:
-    """The loaded file and its robot, named by the alias when there is one."""
-    result = load_urdf(ri.path, ri.args, package_path)
+def load(ri: RobotImport, package_path: tuple[str, ...] = (),
+         policy: PathPolicy | None = None) -> tuple[UrdfResult, m.UrdfRobot | None]:
+    """The loaded file and its robot, named by the alias when there is one; an xacro
+    reads only files inside `policy`."""
+    result = load_urdf(ri.path, ri.args, package_path, policy.roots if policy else ())
     robot = result.robot
     if robot is not None and ri.alias and ri.alias != robot.name:
         robot = renamed(robot, ri.alias)
@@ -77,7 +79,7 @@ def problems(fs: FileSyntax, package_path: tuple[str, ...] = (),
             yield Diagnostic("path-outside-workspace" if err.code == "path-outside-workspace" else "urdf-not-found",
                              str(err), imp.span)
             continue
-        result = load(ri, package_path)[0]
+        result = load(ri, package_path, policy)[0]
         for p in (*result.problems, *mesh_problems(result.robot, ri.path, policy)):
             where_path = p.path or ri.path
             related = ()

@@ -18,7 +18,7 @@ import numpy as np
 from lxml import etree
 
 from .model import UrdfGeometry, UrdfJoint, UrdfLink, UrdfRobot
-from .paths import MAX_SOURCE_BYTES, Refused, read_bytes
+from .paths import MAX_SOURCE_BYTES, PathPolicy, Refused, is_regular_file, read_bytes
 from .packages import find_package, ros_package_path
 from .span import Span
 from .urdf_problem import UrdfProblem
@@ -37,8 +37,10 @@ class UrdfResult:
     sources: tuple[str, ...] = ()   # every file read: the URDF or xacro, then xacro includes
 
 
-def load(path: str, args: tuple[tuple[str, str], ...] = (), package_path: tuple[str, ...] = ()) -> UrdfResult:
-    """Load `path` strictly (a `.xacro` is expanded first with `args`); `package_path` is
+def load(path: str, args: tuple[tuple[str, str], ...] = (), package_path: tuple[str, ...] = (),
+         roots: tuple[str, ...] = ()) -> UrdfResult:
+    """Load `path` strictly (a `.xacro` is expanded first with `args`, reading only files
+    under `roots`, the workspace's PathPolicy roots; none: any); `package_path` is
     searched for `package://` packages before ROS_PACKAGE_PATH and the URDF's ancestors
     (gddl_lang.packages). Cached while the files read keep their size and mtime."""
     try:
@@ -48,7 +50,8 @@ def load(path: str, args: tuple[tuple[str, str], ...] = (), package_path: tuple[
                           (path,))
     search = (tuple(package_path), ros_package_path())
     sources = _XACRO_SOURCES.get((path, args, search), (path,))
-    return _load(path, args, search, _stamp(sources) if len(sources) > 1 else ((st.st_mtime_ns, st.st_size),))
+    return _load(path, args, search, _stamp(sources) if len(sources) > 1 else ((st.st_mtime_ns, st.st_size),),
+                 tuple(roots))
 
 
 _XACRO_SOURCES: dict = {}   # (path, args, search) -> the files its last expansion read
@@ -66,10 +69,11 @@ def _stamp(paths: tuple[str, ...]) -> tuple:
 
 
 @lru_cache(maxsize=64)
-def _load(path: str, args: tuple, search: tuple, stamp: tuple) -> UrdfResult:
+def _load(path: str, args: tuple, search: tuple, stamp: tuple, roots: tuple = ()) -> UrdfResult:
     quirks: list[UrdfProblem] = []
     if is_xacro(path):
-        expanded = expand_xacro(path, args, lambda pkg: _package_folder(pkg, Path(path), search))
+        expanded = expand_xacro(path, args, lambda pkg: _package_folder(pkg, Path(path), search),
+                                _may_read(PathPolicy(roots)))
         _XACRO_SOURCES[(path, args, search)] = expanded.sources
         if expanded.xml is None:
             err = expanded.error
@@ -112,6 +116,21 @@ def _load(path: str, args: tuple, search: tuple, stamp: tuple) -> UrdfResult:
         problems.append(UrdfProblem("urdf-invalid", f"cannot read the robot: {err}", None))
         robot = None
     return UrdfResult(path, robot, tuple(problems), sources)
+
+
+def _may_read(policy: PathPolicy):
+    """What an xacro expansion may open: regular files within the size cap, inside `policy`."""
+    def why_not(path: str) -> str | None:
+        if not policy.inside(path):
+            return "refused: outside the workspace folders and the package path"
+        if not os.path.exists(path):
+            return None                 # open says so (an optional include is skipped)
+        if not is_regular_file(path):
+            return "refused: not a regular file"
+        if os.path.getsize(path) > MAX_SOURCE_BYTES:
+            return f"refused: larger than {MAX_SOURCE_BYTES // (1 << 20)} MiB"
+        return None
+    return why_not
 
 
 def _xacro_message(message: str) -> str:

@@ -241,7 +241,7 @@ class Workspace:
             if not self.importers.get(key):
                 self.importers.pop(key, None)
                 continue
-            result, robot = robot_imports.load(imports[key], self.package_path)
+            result, robot = robot_imports.load(imports[key], self.package_path, self.policy)
             self.sources[key] = result.sources or (imports[key].path,)
             if robot is not None:
                 self.loaded[key] = robot

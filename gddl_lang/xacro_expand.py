@@ -2,7 +2,8 @@
 
 The only module that imports `xacro`. xacro keeps its state in module globals (file and
 macro stacks, substitution arguments) and prints to stderr, so an expansion holds a lock,
-captures the output and restores what it patched. `$(find pkg)` resolves through the same
+captures the output and restores what it patched. xacro evaluates Python: what an
+expansion may evaluate and read is gddl_lang.xacro_guard's. `$(find pkg)` resolves through the same
 package search as `package://` URIs (gddl_lang.packages).
 """
 from __future__ import annotations
@@ -55,14 +56,18 @@ def _line_of(path: str, message: str) -> int | None:
     return None
 
 
-def expand(path: str, args: tuple[tuple[str, str], ...],
-           find_package: Callable[[str], str | None]) -> XacroResult:
+def expand(path: str, args: tuple[tuple[str, str], ...], find_package: Callable[[str], str | None],
+           may_read: Callable[[str], str | None] = lambda _: None) -> XacroResult:
     """Expand the xacro file at `path` (absolute) with arguments `args` ((name, value)
-    pairs, as `xacro file name:=value` takes them)."""
+    pairs, as `xacro file name:=value` takes them). Its expressions are checked and its
+    files opened through `may_read` (a path -> None, or why it may not be read):
+    gddl_lang.xacro_guard."""
     import xml.parsers.expat
 
     import xacro
     from xacro import substitution_args
+
+    from .xacro_guard import installed
 
     def find(pkg: str) -> str:
         folder = find_package(pkg)
@@ -75,7 +80,8 @@ def expand(path: str, args: tuple[tuple[str, str], ...],
         substitution_args._eval_find = find
         captured = io.StringIO()
         try:
-            with contextlib.redirect_stderr(captured), contextlib.redirect_stdout(captured):
+            with contextlib.redirect_stderr(captured), contextlib.redirect_stdout(captured), \
+                    installed(xacro, substitution_args, may_read):
                 doc = xacro.process_file(path, mappings=dict(args))
                 text = doc.toprettyxml(indent="  ", encoding="utf-8")
             return XacroResult(text, _sources(path, xacro))
