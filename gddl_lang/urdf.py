@@ -18,7 +18,7 @@ import numpy as np
 from lxml import etree
 
 from .model import UrdfGeometry, UrdfJoint, UrdfLink, UrdfRobot
-from .paths import MAX_SOURCE_BYTES, PathPolicy, Refused, is_regular_file, read_bytes
+from .paths import MAX_SOURCE_BYTES, Refused, read_bytes
 from .packages import find_package, ros_package_path
 from .span import Span
 from .urdf_problem import UrdfProblem
@@ -72,8 +72,7 @@ def _stamp(paths: tuple[str, ...]) -> tuple:
 def _load(path: str, args: tuple, search: tuple, stamp: tuple, roots: tuple = ()) -> UrdfResult:
     quirks: list[UrdfProblem] = []
     if is_xacro(path):
-        expanded = expand_xacro(path, args, lambda pkg: _package_folder(pkg, Path(path), search),
-                                _may_read(PathPolicy(roots)))
+        expanded = expand_xacro(path, args, search, roots)
         _XACRO_SOURCES[(path, args, search)] = expanded.sources
         if expanded.xml is None:
             err = expanded.error
@@ -116,21 +115,6 @@ def _load(path: str, args: tuple, search: tuple, stamp: tuple, roots: tuple = ()
         problems.append(UrdfProblem("urdf-invalid", f"cannot read the robot: {err}", None))
         robot = None
     return UrdfResult(path, robot, tuple(problems), sources)
-
-
-def _may_read(policy: PathPolicy):
-    """What an xacro expansion may open: regular files within the size cap, inside `policy`."""
-    def why_not(path: str) -> str | None:
-        if not policy.inside(path):
-            return "refused: outside the workspace folders and the package path"
-        if not os.path.exists(path):
-            return None                 # open says so (an optional include is skipped)
-        if not is_regular_file(path):
-            return "refused: not a regular file"
-        if os.path.getsize(path) > MAX_SOURCE_BYTES:
-            return f"refused: larger than {MAX_SOURCE_BYTES // (1 << 20)} MiB"
-        return None
-    return why_not
 
 
 def _xacro_message(message: str) -> str:

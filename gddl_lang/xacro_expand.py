@@ -1,22 +1,27 @@
 """xacro expansion of `.xacro` robot descriptions, with the PyPI `xacro` package (no ROS).
 
-The only module that imports `xacro`. xacro keeps its state in module globals (file and
-macro stacks, substitution arguments) and prints to stderr, so an expansion holds a lock,
-captures the output and restores what it patched. xacro evaluates Python: what an
-expansion may evaluate and read is gddl_lang.xacro_guard's. `$(find pkg)` resolves through the same
-package search as `package://` URIs (gddl_lang.packages).
+The only module that imports `xacro`. Each expansion runs in a child process (this module
+run as a script) that is stopped after XACRO_SECONDS and may use at most XACRO_MEMORY
+bytes: an xacro file can ask for `${9**9**9}` or a macro that never ends, and neither may
+hang or exhaust a check or the language server. In the child, what the expansion may
+evaluate and read is gddl_lang.xacro_guard's, xacro's output to stderr is captured, and
+`$(find pkg)` resolves through the same package search as `package://` URIs
+(gddl_lang.packages).
 """
 from __future__ import annotations
 
 import contextlib
 import io
+import json
 import re
-import threading
+import subprocess
+import sys
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
 
-_LOCK = threading.Lock()
+XACRO_SECONDS = 20.0           # wall time of one expansion, s
+XACRO_MEMORY = 1 << 30         # address space of the expanding process, bytes
+_ROOT = str(Path(__file__).resolve().parent.parent)   # the folder that holds gddl_lang
 _QUOTED = re.compile(r"['\"]([^'\"\s]{2,})['\"]")
 
 
@@ -56,46 +61,91 @@ def _line_of(path: str, message: str) -> int | None:
     return None
 
 
-def expand(path: str, args: tuple[tuple[str, str], ...], find_package: Callable[[str], str | None],
-           may_read: Callable[[str], str | None] = lambda _: None) -> XacroResult:
+def expand(path: str, args: tuple[tuple[str, str], ...], search: tuple = ((), ()),
+           roots: tuple[str, ...] = ()) -> XacroResult:
     """Expand the xacro file at `path` (absolute) with arguments `args` ((name, value)
-    pairs, as `xacro file name:=value` takes them). Its expressions are checked and its
-    files opened through `may_read` (a path -> None, or why it may not be read):
-    gddl_lang.xacro_guard."""
+    pairs, as `xacro file name:=value` takes them), in a bounded child process. `search`
+    is the package search (setting folders, ROS_PACKAGE_PATH folders); files are read
+    only inside `roots` (none: anywhere; gddl_lang.paths.PathPolicy)."""
+    request = json.dumps({"path": path, "args": list(args), "search": [list(search[0]), list(search[1])],
+                          "roots": list(roots)})
+    code = f"import sys; sys.path.insert(0, {_ROOT!r}); from gddl_lang.xacro_expand import main; main()"
+    try:
+        done = subprocess.run([sys.executable, "-I", "-c", code], input=request.encode(), capture_output=True,
+                              timeout=XACRO_SECONDS)
+    except subprocess.TimeoutExpired:
+        return XacroResult(None, (path,), XacroError(
+            f"the expansion did not end within {XACRO_SECONDS:g} s and was stopped (an expression or a "
+            "macro that does not end?)", path, None))
+    except OSError as err:
+        return XacroResult(None, (path,), XacroError(f"cannot run the xacro expansion: {err}", path, None))
+    try:
+        answer = json.loads(done.stdout)
+    except ValueError:
+        lines = done.stderr.decode("utf-8", "replace").strip().splitlines()
+        why = ("it needed more than " f"{XACRO_MEMORY >> 20} MiB of memory" if "MemoryError" in done.stderr.decode(
+            "utf-8", "replace") else (lines[-1] if lines else f"exit code {done.returncode}"))
+        return XacroResult(None, (path,), XacroError(f"the expansion failed: {why}", path, None))
+    error = answer["error"]
+    return XacroResult(answer["xml"].encode("utf-8") if answer["xml"] is not None else None,
+                       tuple(answer["sources"]), XacroError(**error) if error else None)
+
+
+def main() -> None:
+    """The child: one request (JSON) on stdin, its XacroResult (JSON) on stdout."""
+    import resource
+    resource.setrlimit(resource.RLIMIT_AS, (XACRO_MEMORY, XACRO_MEMORY))
+    request = json.loads(sys.stdin.buffer.read())
+    result = _expand_here(request["path"], tuple(tuple(a) for a in request["args"]),
+                          (tuple(request["search"][0]), tuple(request["search"][1])), tuple(request["roots"]))
+    sys.__stdout__.write(json.dumps({"xml": result.xml.decode("utf-8") if result.xml is not None else None,
+                                     "sources": list(result.sources),
+                                     "error": vars(result.error) if result.error else None}))
+
+
+def _expand_here(path: str, args: tuple[tuple[str, str], ...], search: tuple, roots: tuple[str, ...]) -> XacroResult:
+    """The expansion itself (in the child process)."""
     import xml.parsers.expat
 
     import xacro
     from xacro import substitution_args
 
-    from .xacro_guard import installed
+    from .packages import find_package
+    from .paths import PathPolicy
+    from .xacro_guard import installed, may_read
 
     def find(pkg: str) -> str:
-        folder = find_package(pkg)
+        folder = find_package(pkg, Path(path), search[0]).folder
         if folder is None:
             raise xacro.XacroException(f"package '{pkg}' not found for $(find {pkg})")
-        return folder
+        return str(folder)
 
-    with _LOCK:
-        saved_find = substitution_args._eval_find
-        substitution_args._eval_find = find
-        captured = io.StringIO()
-        try:
-            with contextlib.redirect_stderr(captured), contextlib.redirect_stdout(captured), \
-                    installed(xacro, substitution_args, may_read):
-                doc = xacro.process_file(path, mappings=dict(args))
-                text = doc.toprettyxml(indent="  ", encoding="utf-8")
-            return XacroResult(text, _sources(path, xacro))
-        except xml.parsers.expat.ExpatError as err:
-            where = _current_file(xacro, path)
-            return XacroResult(None, _sources(path, xacro),
-                               XacroError(f"not well-formed XML: {err}", where, getattr(err, "lineno", None)))
-        except Exception as err:   # xacro raises XacroException, NameError, ... on bad input
-            where = _current_file(xacro, path)
-            message = _clean(str(err)) or type(err).__name__
-            return XacroResult(None, _sources(path, xacro), XacroError(message, where, _line_of(where, message)))
-        finally:
-            substitution_args._eval_find = saved_find
-            xacro.substitution_args_context["arg"] = {}
+    substitution_args._eval_find = find
+    captured = io.StringIO()
+    try:
+        with contextlib.redirect_stderr(captured), contextlib.redirect_stdout(captured), \
+                installed(xacro, substitution_args, may_read(PathPolicy(roots))):
+            doc = xacro.process_file(path, mappings=dict(args))
+            text = doc.toprettyxml(indent="  ", encoding="utf-8")
+        return XacroResult(text, _sources(path, xacro))
+    except xml.parsers.expat.ExpatError as err:
+        where = _current_file(xacro, path)
+        return XacroResult(None, _sources(path, xacro),
+                           XacroError(f"not well-formed XML: {err}", where, getattr(err, "lineno", None)))
+    except Exception as err:   # xacro raises XacroException, NameError, ... on bad input
+        where = _current_file(xacro, path)
+        message = _clean(str(err)) or type(err).__name__
+        if _caused_by(err, MemoryError):     # xacro wraps it, with an empty message
+            message = f"the expansion needed more than {XACRO_MEMORY >> 20} MiB of memory ({message})"
+        return XacroResult(None, _sources(path, xacro), XacroError(message, where, _line_of(where, message)))
+
+
+def _caused_by(err: BaseException, kind: type) -> bool:
+    for _ in range(20):                      # xacro's `exc`, or Python's chain
+        if err is None or isinstance(err, kind):
+            return err is not None
+        err = getattr(err, "exc", None) or err.__cause__ or err.__context__
+    return False
 
 
 def _clean(message: str) -> str:

@@ -27,6 +27,8 @@ import math
 import os
 from typing import Callable, Iterator
 
+from .paths import MAX_SOURCE_BYTES, PathPolicy, is_regular_file
+
 _NODES = (ast.Expression, ast.Constant, ast.Name, ast.Load, ast.Attribute, ast.Subscript, ast.Slice,
           ast.Tuple, ast.List, ast.Dict, ast.Set, ast.BinOp, ast.UnaryOp, ast.BoolOp, ast.Compare, ast.IfExp,
           ast.Call, ast.keyword, ast.Starred, ast.operator, ast.unaryop, ast.boolop, ast.cmpop)
@@ -85,8 +87,9 @@ def _describe(node: ast.AST) -> str:
 @contextlib.contextmanager
 def installed(xacro, substitution_args, may_read: Callable[[str], str | None]) -> Iterator[None]:
     """Within the block, xacro's expressions are checked and its files opened through
-    `may_read` (a path -> None when it may be read, else why not). The caller holds the
-    lock that serialises expansions (xacro keeps its state in module globals)."""
+    `may_read` (a path -> None when it may be read, else why not). xacro keeps its state
+    in module globals: one expansion at a time (gddl_lang.xacro_expand runs each in its
+    own process)."""
     safe_eval, eval_subst = xacro.safe_eval, substitution_args._eval
     had_open, saved_open = hasattr(xacro, "open"), getattr(xacro, "open", None)
 
@@ -121,3 +124,18 @@ def installed(xacro, substitution_args, may_read: Callable[[str], str | None]) -
             xacro.open = saved_open
         else:
             del xacro.open
+
+
+def may_read(policy: PathPolicy) -> Callable[[str], str | None]:
+    """What an expansion may open: regular files within the size cap, inside `policy`."""
+    def why_not(path: str) -> str | None:
+        if not policy.inside(path):
+            return "refused: outside the workspace folders and the package path"
+        if not os.path.exists(path):
+            return None                 # open says so (an optional include is skipped)
+        if not is_regular_file(path):
+            return "refused: not a regular file"
+        if os.path.getsize(path) > MAX_SOURCE_BYTES:
+            return f"refused: larger than {MAX_SOURCE_BYTES >> 20} MiB"
+        return None
+    return why_not

@@ -4,6 +4,7 @@ builtin, so the language checks every expression first and opens files itself.""
 from __future__ import annotations
 
 import os
+import time
 from pathlib import Path
 
 import pytest
@@ -116,3 +117,18 @@ def test_an_include_that_is_a_fifo_is_refused_without_blocking(tmp_path):
     os.mkfifo(ws / "pipe.xacro")
     [d] = _analyse(ws, '<xacro:include filename="pipe.xacro"/>').diagnostics
     assert d.code == "xacro-error" and "not a regular file" in d.message, d.message
+
+
+def test_an_expansion_that_does_not_end_is_stopped(tmp_path, monkeypatch):
+    from gddl_lang import xacro_expand
+    monkeypatch.setattr(xacro_expand, "XACRO_SECONDS", 3.0)
+    started = time.monotonic()
+    [d] = _analyse(tmp_path / "ws", '<xacro:property name="p" value="${9**9**9}"/><link name="l_${p}"/>').diagnostics
+    assert time.monotonic() - started < 30
+    assert d.code == "xacro-error" and "did not end within 3 s" in d.message, d.message
+
+
+def test_an_expansion_that_needs_too_much_memory_is_stopped(tmp_path):
+    body = "<xacro:property name=\"p\" value=\"${len('ab' * 2**31)}\"/><link name=\"l_${p}\"/>"
+    [d] = _analyse(tmp_path / "ws", body).diagnostics
+    assert d.code == "xacro-error" and "needed more than 1024 MiB of memory" in d.message, d.message
