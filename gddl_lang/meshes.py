@@ -62,6 +62,10 @@ def _load_problem(path: str, mtime: int, size: int, policy: PathPolicy) -> tuple
         data = read_bytes(path, MAX_MESH_BYTES, "mesh", policy)
     except Refused as err:
         return ("urdf-mesh-missing" if err.code == "file-not-found" else "urdf-invalid"), str(err)
+    unpacked = _archive_size(data) if file_type == "3mf" else None
+    if unpacked is not None and unpacked > MAX_MESH_BYTES:
+        return "urdf-invalid", (f"it unpacks to {unpacked / (1 << 20):.0f} MB, more than the "
+                                f"{MAX_MESH_BYTES >> 20} MB a mesh may have (a .3mf is a zip archive)")
     try:
         import io
 
@@ -79,6 +83,19 @@ def _load_problem(path: str, mtime: int, size: int, policy: PathPolicy) -> tuple
     if not np.isfinite(vertices).all():
         return "urdf-invalid", "it has vertices that are not finite numbers"
     return None
+
+
+def _archive_size(data: bytes) -> int | None:
+    """The unpacked size (bytes) of a zip archive's members, as its directory declares them
+    (Python's zipfile, which trimesh reads with, never unpacks more than that); None when
+    it is not a readable archive (trimesh then says why)."""
+    import io
+    import zipfile
+    try:
+        with zipfile.ZipFile(io.BytesIO(data)) as archive:
+            return sum(info.file_size for info in archive.infolist())
+    except (zipfile.BadZipFile, OSError, ValueError, EOFError):
+        return None
 
 
 class _InsideResolver:

@@ -97,6 +97,17 @@ def victim_mesh(folder: Path, outside: Path) -> None:
     (outside / "secret.stl").write_text("solid s\nendsolid s\n")
 
 
+def zip_bomb_3mf(folder: Path, outside: Path) -> None:
+    """A .3mf (a zip archive) of about 80 kB that unpacks to 80 MB of spaces."""
+    import zipfile
+    with zipfile.ZipFile(folder / "bomb.3mf", "w", zipfile.ZIP_DEFLATED) as archive:
+        with archive.open("3D/3dmodel.model", "w", force_zip64=True) as member:
+            member.write(b'<?xml version="1.0"?><model unit="meter">')
+            for _ in range(80):
+                member.write(b" " * (1 << 20))
+            member.write(b"</model>")
+
+
 GLTF_OUTSIDE = json.dumps({"asset": {"version": "2.0"}, "buffers": [{"uri": "../../../outside/secret.bin",
                                                                       "byteLength": 36}],
                            "bufferViews": [{"buffer": 0, "byteLength": 36}],
@@ -130,6 +141,7 @@ CASES = [
     Case("mesh-dev-zero-symlink", "check", 1, "urdf-", mesh("zero.stl", symlink("zero.stl", "/dev/zero"))),
     Case("mesh-fifo", "check", 1, "urdf-mesh-missing", mesh("pipe.stl", fifo("pipe.stl"))),
     Case("mesh-too-large", "check", 1, "limit is 64 MB", mesh("huge.stl", large_file)),
+    Case("mesh-3mf-zip-bomb", "check", 1, "unpacks to 80 MB", mesh("bomb.3mf", zip_bomb_3mf)),
     Case("mesh-package-dotdot", "plan", 2, "path-outside-workspace",
          mesh("package://mug/../../../../../../../../../etc/passwd")),
     Case("mesh-absolute-etc-passwd", "check", 1, "path-outside-workspace", mesh("/etc/passwd")),
