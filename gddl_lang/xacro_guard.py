@@ -14,15 +14,17 @@ with `_`, frame, code and generator attributes (`gi_frame`, `f_globals`, ...), `
 through their harmless members. `$(eval ...)` may use only its own names (its arguments,
 `arg`, `env`, `find`, math) and the six builtins xacro gives it.
 
-Files (includes, `xacro.load_yaml`) are opened through `may_read`, which refuses what
-lies outside the workspace (gddl_lang.paths.PathPolicy), what is not a regular file (a
-FIFO would block) and what is larger than the size cap; nothing is ever written.
+Files (includes, `xacro.load_yaml`) are opened, and include globs listed, through
+`may_read`, which refuses what lies outside the workspace (gddl_lang.paths.PathPolicy),
+what is not a regular file (a FIFO would block) and what is larger than the size cap;
+nothing is ever written.
 """
 from __future__ import annotations
 
 import ast
 import contextlib
 import errno
+import glob
 import math
 import os
 from typing import Callable, Iterator
@@ -115,11 +117,18 @@ def installed(xacro, substitution_args, may_read: Callable[[str], str | None]) -
             raise PermissionError(errno.EACCES, why, str(file))
         return open(file, mode, *args, **kwargs)
 
+    class FilteredGlob:         # an include's glob lists only what may be read
+        @staticmethod
+        def glob(pattern):
+            return [p for p in glob.glob(pattern) if may_read(os.path.abspath(p)) is None]
+
+    saved_glob = xacro.glob
     xacro.safe_eval, substitution_args._eval, xacro.open = checked_eval, checked_subst, guarded_open
+    xacro.glob = FilteredGlob
     try:
         yield
     finally:
-        xacro.safe_eval, substitution_args._eval = safe_eval, eval_subst
+        xacro.safe_eval, substitution_args._eval, xacro.glob = safe_eval, eval_subst, saved_glob
         if had_open:
             xacro.open = saved_open
         else:

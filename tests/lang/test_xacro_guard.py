@@ -132,3 +132,13 @@ def test_an_expansion_that_needs_too_much_memory_is_stopped(tmp_path):
     body = "<xacro:property name=\"p\" value=\"${len('ab' * 2**31)}\"/><link name=\"l_${p}\"/>"
     [d] = _analyse(tmp_path / "ws", body).diagnostics
     assert d.code == "xacro-error" and "needed more than 1024 MiB of memory" in d.message, d.message
+
+
+def test_an_include_glob_lists_nothing_outside_the_workspace(tmp_path):
+    outside = tmp_path / "outside"
+    outside.mkdir()
+    (outside / "secret_key.xacro").write_text('<robot xmlns:xacro="http://www.ros.org/wiki/xacro"/>\n',
+                                              encoding="utf-8")
+    analysis = _analyse(tmp_path / "ws", f'<xacro:include filename="{outside}/secret_*.xacro"/>')
+    assert "secret_key" not in " ".join(d.message for d in analysis.diagnostics)
+    assert analysis.robots["bot"].links          # no match: xacro warns and goes on
