@@ -94,12 +94,17 @@ def test_a_legitimate_xacro_still_expands(tmp_path):
     assert link.collisions[0].params[0] == pytest.approx(0.02)
 
 
+def _secret_outside(tmp_path: Path) -> Path:
+    """An includable xacro file in a folder beside the workspace."""
+    (tmp_path / "outside").mkdir()
+    secret = tmp_path / "outside" / "secret_key.xacro"
+    secret.write_text('<robot xmlns:xacro="http://www.ros.org/wiki/xacro"/>\n', encoding="utf-8")
+    return secret
+
+
 def test_an_include_outside_the_workspace_is_not_read(tmp_path):
-    outside = tmp_path / "outside"
-    outside.mkdir()
-    (outside / "secret.xacro").write_text('<robot xmlns:xacro="http://www.ros.org/wiki/xacro"/>\n',
-                                          encoding="utf-8")
-    analysis = _analyse(tmp_path / "ws", '<xacro:include filename="../outside/secret.xacro"/>')
+    _secret_outside(tmp_path)
+    analysis = _analyse(tmp_path / "ws", '<xacro:include filename="../outside/secret_key.xacro"/>')
     [d] = analysis.diagnostics
     assert d.code == "xacro-error" and "outside the workspace" in d.message, d.message
 
@@ -135,10 +140,7 @@ def test_an_expansion_that_needs_too_much_memory_is_stopped(tmp_path):
 
 
 def test_an_include_glob_lists_nothing_outside_the_workspace(tmp_path):
-    outside = tmp_path / "outside"
-    outside.mkdir()
-    (outside / "secret_key.xacro").write_text('<robot xmlns:xacro="http://www.ros.org/wiki/xacro"/>\n',
-                                              encoding="utf-8")
+    outside = _secret_outside(tmp_path).parent
     analysis = _analyse(tmp_path / "ws", f'<xacro:include filename="{outside}/secret_*.xacro"/>')
     assert "secret_key" not in " ".join(d.message for d in analysis.diagnostics)
     assert analysis.robots["bot"].links          # no match: xacro warns and goes on
