@@ -10,7 +10,10 @@ folder, written with a leading "/" (`/tests/cases/a.gddl`); `*` also matches "/"
 As in `.gitignore`, a glob without a "/" but at its end matches at any depth (`build`
 is `**/build`), a trailing "/" means a folder and everything in it (`tests/`), and a
 glob that matches a folder excludes what is inside it. Negation (`!`) is not supported:
-such lines are ignored. Files given by name (not a folder) are always taken.
+such lines are ignored. Files given by name (not a folder) are always taken. The file
+is read like any other (gddl_lang.paths): a regular file inside its folder, at most
+IGNORE_BYTES; anything else (a FIFO, a link to /dev/zero or out of the folder) counts as
+no `.gddlignore`.
 """
 from __future__ import annotations
 
@@ -19,7 +22,10 @@ import os
 from pathlib import Path
 from typing import Iterable, Sequence
 
+from .paths import PathPolicy, Refused, read_text
+
 IGNORE_FILE = ".gddlignore"
+IGNORE_BYTES = 1 << 20
 SUFFIX = ".gddl"
 
 
@@ -37,9 +43,10 @@ def normalize(pattern: str) -> str | None:
 
 def read_ignore(root: str | os.PathLike) -> tuple[str, ...]:
     """The globs of `root/.gddlignore` (none when it is missing or unreadable)."""
+    folder = os.path.realpath(root)
     try:
-        text = (Path(root) / IGNORE_FILE).read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError):
+        text = read_text(Path(root) / IGNORE_FILE, IGNORE_BYTES, IGNORE_FILE, PathPolicy((folder,)))
+    except Refused:                    # missing, unreadable, not regular, too large, elsewhere
         return ()
     return tuple(g for g in (normalize(line) for line in text.splitlines()) if g is not None)
 

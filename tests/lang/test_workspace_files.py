@@ -2,9 +2,12 @@
 command line, the language server and its plan job."""
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from pathlib import Path
+
+import pytest
 
 from gddl_lang.analysis import analyze
 from gddl_lang.workspace_files import excluded, normalize, workspace_files
@@ -77,3 +80,17 @@ def test_gddl_check_honours_gddlignore(tmp_path):
     (tmp_path / ".gddlignore").write_text("cases/\n")
     done = subprocess.run(check, capture_output=True, text=True, cwd=REPO)
     assert done.returncode == 0 and "1 file(s) checked" in done.stderr
+
+
+@pytest.mark.parametrize("make", [
+    lambda p: os.mkfifo(p),                           # would block the check for good
+    lambda p: os.symlink("/dev/zero", p),             # would fill the memory
+    lambda p: os.symlink("/etc/hostname", p),         # outside its folder
+    lambda p: p.write_bytes(b"tests/\n" + b"#" * (2 << 20)),   # larger than IGNORE_BYTES
+], ids=["fifo", "dev-zero", "outside", "too-large"])
+def test_a_gddlignore_that_is_not_a_small_regular_file_is_not_read(tmp_path, make):
+    tree(tmp_path, "a.gddl", "tests/c.gddl")
+    make(tmp_path / ".gddlignore")
+    done = subprocess.run([sys.executable, "-m", "gddl_cli", "check", str(tmp_path)], capture_output=True,
+                          text=True, timeout=60)
+    assert "2 file(s) checked" in done.stderr, done.stdout + done.stderr    # no ignore file: both
