@@ -194,6 +194,20 @@ class GddlServer(LanguageServer):
         """The workspace's files, as `gddl check` and the plan job see them."""
         return workspace_files.workspace_files(self.roots, self.settings.exclude)
 
+    async def rescan(self) -> None:
+        """The workspace's files again, after a `.gddlignore` or `gddl.exclude` changed:
+        files now left out drop out (open documents stay), files now taken are read."""
+        if self.project is None:
+            return
+        try:
+            wanted = set(await asyncio.get_running_loop().run_in_executor(self.executor, self.discover))
+        except Exception as err:
+            return self.log_error(f"cannot list the workspace again: {err}")
+        for path in sorted((set(self.project.paths()) | set(self.pending)) ^ wanted):
+            if path not in self.open_uris:
+                self.set_text(self.uri(path), None, None)   # read if taken, dropped if left out
+        self.schedule()
+
     async def load(self) -> None:
         """The first analysis of every .gddl file under the roots, off the event loop."""
         loop = asyncio.get_running_loop()
@@ -404,7 +418,10 @@ class GddlServer(LanguageServer):
             return None
 
     def apply_settings(self, options: Any) -> None:
+        exclude = self.settings.exclude
         self.settings, warnings = parse_options(options, self.settings)
+        if self.project is not None and self.settings.exclude != exclude:
+            asyncio.ensure_future(self.rescan())
         if warnings:
             log.warning("settings: %s", "; ".join(warnings))
             try:

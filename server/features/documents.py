@@ -3,15 +3,18 @@ from __future__ import annotations
 
 import asyncio
 import logging
+import os
 
 from lsprotocol import types as lsp
+
+from gddl_lang.workspace_files import IGNORE_FILE
 
 from ..convert import uri_to_path
 from ..text import analysed_text, apply_changes
 
 log = logging.getLogger("gddl-lsp")
 
-WATCH = ("**/*.gddl", "**/*.urdf", "**/*.xacro")
+WATCH = ("**/*.gddl", "**/*.urdf", "**/*.xacro", "**/.gddlignore")
 
 
 def register(server) -> None:
@@ -83,7 +86,9 @@ def register(server) -> None:
             path = uri_to_path(change.uri)
             if path is None:
                 continue
-            if path.endswith((".urdf", ".xacro")):
+            if os.path.basename(path) == IGNORE_FILE:
+                asyncio.ensure_future(server.rescan())
+            elif path.endswith((".urdf", ".xacro")):
                 server.pending_urdf.add(path)
             elif path.endswith(".gddl") and path not in server.open_uris:
                 server.set_text(change.uri, None, None)

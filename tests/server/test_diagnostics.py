@@ -8,6 +8,8 @@ from lsprotocol import types as lsp
 
 import pytest
 
+from server.settings import DEFAULT_EXCLUDE
+
 from .conftest import open_doc, replace_all, wait_for_diagnostics
 
 pytestmark = pytest.mark.asyncio(loop_scope="module")
@@ -114,3 +116,38 @@ async def test_excluded_and_hidden_folders_are_not_analysed(workspace_dir):
     assert server.excluded(str(workspace_dir / "tests" / "broken.gddl"))
     (workspace_dir / "tests" / "broken.gddl").unlink()
     (workspace_dir / ".hidden" / "x.gddl").unlink()
+
+
+async def test_a_changed_gddlignore_or_exclude_setting_takes_effect_at_once(client, workspace_dir):
+    """No restart: the server lists the workspace again when its `.gddlignore` changes
+    (a watched file) and when `gddl.exclude` changes."""
+    ignore, broken = workspace_dir / ".gddlignore", workspace_dir / "drafts" / "broken.gddl"
+    broken.parent.mkdir(exist_ok=True)
+    broken.write_text("broken: Object {\n")
+
+    def changed(path):
+        client.workspace_did_change_watched_files(lsp.DidChangeWatchedFilesParams(changes=[
+            lsp.FileEvent(uri=path.as_uri(), type=lsp.FileChangeType.Changed)]))
+
+    try:
+        ignore.write_text("drafts/\n")
+        changed(ignore)
+        changed(broken)                         # left out: not analysed
+        ignore.write_text("# nothing left out\n")
+        changed(ignore)
+        await wait_for_diagnostics(client, broken.as_uri(), lambda ds: any(d.code == "syntax-error" for d in ds))
+        ignore.write_text("drafts/\n")
+        changed(ignore)
+        await wait_for_diagnostics(client, broken.as_uri(), lambda ds: not ds)
+        ignore.unlink()
+        changed(ignore)
+        await wait_for_diagnostics(client, broken.as_uri(), lambda ds: any(d.code == "syntax-error" for d in ds))
+        client.workspace_did_change_configuration(lsp.DidChangeConfigurationParams(
+            settings={"gddl": {"exclude": ["/drafts/**"]}}))
+        await wait_for_diagnostics(client, broken.as_uri(), lambda ds: not ds)
+    finally:
+        client.workspace_did_change_configuration(lsp.DidChangeConfigurationParams(
+            settings={"gddl": {"exclude": list(DEFAULT_EXCLUDE)}}))
+        ignore.unlink(missing_ok=True)
+        broken.unlink()
+        changed(broken)
