@@ -11,8 +11,11 @@ from __future__ import annotations
 
 import os
 import re
+import stat
 from dataclasses import dataclass
 from pathlib import Path
+
+from .paths import is_regular_file
 
 _NAME = re.compile(rb"<name>\s*([^<\s]+)\s*</name>")
 _MAX_CHILDREN = 500          # children of one search folder looked at for package.xml
@@ -33,10 +36,15 @@ def ros_package_path() -> tuple[str, ...]:
 
 
 def package_xml_name(folder: Path) -> str | None:
-    """The `<name>` in `folder/package.xml`, if there is one."""
+    """The `<name>` in `folder/package.xml`, if there is one (a regular file: a FIFO or a
+    link to a device is not opened, so the search never blocks)."""
+    path = folder / "package.xml"
+    if not is_regular_file(path):
+        return None
     try:
-        with open(folder / "package.xml", "rb") as f:
-            head = f.read(16384)
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+        with os.fdopen(fd, "rb") as f:
+            head = f.read(16384) if stat.S_ISREG(os.fstat(f.fileno()).st_mode) else b""   # swapped since
     except OSError:
         return None
     match = _NAME.search(head)

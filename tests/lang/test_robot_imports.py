@@ -239,3 +239,17 @@ def test_a_xacro_of_macros_only_says_which_file_to_import(tmp_path):
     _write(tmp_path, {"parts.xacro": PARTS, "a.gddl": 'import "parts.xacro"\n'})
     messages = [d.message for d in analyze([tmp_path]).diagnostics if d.code == "urdf-invalid"]
     assert any("only defines macros" in m and ".urdf.xacro" in m for m in messages), messages
+
+
+def test_a_package_xml_that_is_a_fifo_does_not_block_the_search(tmp_path):
+    """A package.xml that is a FIFO (or a link to one) would block `open` for good."""
+    import subprocess
+    import sys
+    (tmp_path / "search" / "odd").mkdir(parents=True)
+    os.mkfifo(tmp_path / "search" / "odd" / "package.xml")
+    (tmp_path / "robot").mkdir()
+    code = ("import sys; from pathlib import Path; from gddl_lang.packages import find_package; "
+            f"print(find_package('wanted', Path({str(tmp_path / 'robot' / 'r.urdf')!r}), "
+            f"({str(tmp_path / 'search')!r},)).folder)")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert done.stdout.strip() == "None", done.stderr
