@@ -16,6 +16,7 @@ from pathlib import Path
 
 from gddl_lang.files import output_problem
 
+from gddl_lang.paths import Refused
 from planner.problem.model import ProblemError
 from planner.results.result import read_json, write_json
 
@@ -68,6 +69,8 @@ def _run(args) -> int:
         result = read_json(args.result)
     except (OSError, UnicodeDecodeError) as err:
         return _fail(f"cannot read {args.result}: {getattr(err, 'strerror', None) or err}")
+    except Refused as err:            # not a regular file, or too large
+        return _fail(str(err))
     except (json.JSONDecodeError, ValueError) as err:
         return _fail(f"{args.result}: {err}")
     analysis = analyze(args.paths, package_path=package_path(args))

@@ -411,8 +411,9 @@ def _xacro_lines(sources: tuple[str, ...], wanted: dict) -> dict:
     texts = []
     for src in sources:
         try:
-            texts.append((src, Path(src).read_text(encoding="utf-8", errors="replace").splitlines()))
-        except OSError:
+            texts.append((src, read_bytes(src, MAX_SOURCE_BYTES, "xacro file").decode("utf-8", "replace")
+                           .splitlines()))
+        except Refused:       # (an optional include that was refused or missing)
             continue
     out = {}
     for (kind, name), _ in wanted.items():

@@ -11,8 +11,9 @@ from typing import Any
 
 from gddl_lang.diagnostics import Diagnostic
 from gddl_lang.files import write_atomic
+from gddl_lang.paths import Refused, read_text
 
-from planner.results.result import PlanResult, read_json
+from planner.results.result import MAX_RESULT_BYTES, PlanResult, read_json
 
 SCHEMA = "gddl-batch/1"
 INDEX = "index.json"
@@ -103,7 +104,7 @@ def read_index(out: Path) -> dict[str, Entry]:
     """The entries of an earlier ``index.json`` in ``out`` (empty when there is none or
     it cannot be read: then everything is planned again)."""
     try:
-        doc = json.loads((out / INDEX).read_text(encoding="utf-8"))
+        doc = json.loads(read_text(out / INDEX, MAX_RESULT_BYTES, INDEX))
         if doc.get("schema") != SCHEMA:
             return {}
         entries = {}
@@ -116,7 +117,7 @@ def read_index(out: Path) -> dict[str, Entry]:
             entry = Entry(**item)
             entries[entry.specification] = entry
         return entries
-    except (OSError, ValueError, TypeError, KeyError, AttributeError):
+    except (OSError, ValueError, TypeError, KeyError, AttributeError, Refused):
         return {}
 
 
@@ -128,7 +129,7 @@ def reusable(out: Path, entry: Entry | None, inputs: str) -> PlanResult | None:
         return None
     try:
         result = read_json(out / entry.file)
-    except (OSError, ValueError):
+    except (OSError, ValueError, Refused):
         return None
     if (result.specification, result.samples, result.seed) != (entry.specification, entry.samples, entry.seed):
         return None

@@ -23,6 +23,7 @@ from typing import Any
 import numpy as np
 
 from gddl_lang.files import write_atomic
+from gddl_lang.paths import read_text
 
 SCHEMA = "gddl-plan/1"
 _NON_FINITE = {"Infinity": math.inf, "-Infinity": -math.inf, "NaN": math.nan}
@@ -361,6 +362,10 @@ def write_json(path: str | os.PathLike, plan: PlanResult) -> None:
     write_atomic(target, text.encode("utf-8"))
 
 
+MAX_RESULT_BYTES = 256 << 20      # a plan result file read back (200 grasps: about 1 MB)
+
+
 def read_json(path: str | os.PathLike) -> PlanResult:
-    """Read a plan written by ``write_json``."""
-    return from_json(json.loads(Path(path).read_text(encoding="utf-8")))
+    """Read a plan written by ``write_json`` (a regular file of at most MAX_RESULT_BYTES;
+    gddl_lang.paths.Refused otherwise)."""
+    return from_json(json.loads(read_text(path, MAX_RESULT_BYTES, "plan result")))

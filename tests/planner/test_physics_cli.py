@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import json
+import os
 
 from gddl_cli.main import main
 
@@ -49,9 +50,11 @@ def test_validate_errors_are_one_line_and_exit_two(tmp_path, capsys):
     other = tmp_path / "other.json"
     other.write_text(json.dumps({"schema": "something/2"}), encoding="utf-8")
     assert main(["validate", str(other), *MUG]) == 2
+    os.mkfifo(tmp_path / "pipe.json")                 # refused before it is opened: no hang
+    assert main(["validate", str(tmp_path / "pipe.json"), *MUG]) == 2
     err = capsys.readouterr().err
-    assert err.count("gddl validate: ") == 3 and "Traceback" not in err
-    assert "not a gddl-plan/1 document" in err
+    assert err.count("gddl validate: ") == 4 and "Traceback" not in err
+    assert "not a gddl-plan/1 document" in err and "not a regular file" in err
 
 
 def test_the_editor_job_replays_the_best_grasps_when_asked(tmp_path, capsys):
