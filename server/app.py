@@ -68,6 +68,7 @@ class GddlServer(LanguageServer):
         self._last_gc = time.monotonic()
         self.last_update_seconds = 0.0
         self.watch_dynamic = False
+        self._rescanning = self._rescan_again = False      # server.rescan
         self.action_providers: list = []
         self.result_providers: list = []     # path -> extra lsp.Diagnostics (plan results)
 
@@ -196,16 +197,27 @@ class GddlServer(LanguageServer):
 
     async def rescan(self) -> None:
         """The workspace's files again, after a `.gddlignore` or `gddl.exclude` changed:
-        files now left out drop out (open documents stay), files now taken are read."""
+        files now left out drop out (open documents stay), files now taken are read. A
+        burst of changes costs at most two listings: the one running and one after it."""
         if self.project is None:
             return
+        if self._rescanning:
+            self._rescan_again = True
+            return
+        self._rescanning = True
         try:
-            wanted = set(await asyncio.get_running_loop().run_in_executor(self.executor, self.discover))
+            while True:
+                self._rescan_again = False
+                wanted = set(await asyncio.get_running_loop().run_in_executor(self.executor, self.discover))
+                for path in sorted((set(self.project.paths()) | set(self.pending)) ^ wanted):
+                    if path not in self.open_uris:
+                        self.set_text(self.uri(path), None, None)   # read if taken, dropped if left out
+                if not self._rescan_again:
+                    break
         except Exception as err:
-            return self.log_error(f"cannot list the workspace again: {err}")
-        for path in sorted((set(self.project.paths()) | set(self.pending)) ^ wanted):
-            if path not in self.open_uris:
-                self.set_text(self.uri(path), None, None)   # read if taken, dropped if left out
+            self.log_error(f"cannot list the workspace again: {err}")
+        finally:
+            self._rescanning = False
         self.schedule()
 
     async def load(self) -> None:

@@ -140,7 +140,8 @@ async def test_a_changed_gddlignore_or_exclude_setting_takes_effect_at_once(clie
         changed(ignore)
         await wait_for_diagnostics(client, broken.as_uri(), lambda ds: not ds)
         ignore.unlink()
-        changed(ignore)
+        for _ in range(200):                    # a burst of events: at most two listings
+            changed(ignore)
         await wait_for_diagnostics(client, broken.as_uri(), lambda ds: any(d.code == "syntax-error" for d in ds))
         client.workspace_did_change_configuration(lsp.DidChangeConfigurationParams(
             settings={"gddl": {"exclude": ["/drafts/**"]}}))
