@@ -156,6 +156,7 @@ def test_completion_offers_the_bottles_links(page):
     assert not any("sdh" in label for label in labels), labels
     page.keyboard.type("trigger_li")
     page.keyboard.press("Enter")
+    page.wait_for_selector(".monaco-editor.focused .view-lines:has-text('spray_bottle.trigger_link')")
     assert "link: spray_bottle.trigger_link\n" in editor_text(page) + "\n"
     assert "spray_bottle.spray_bottle" not in editor_text(page)
     page.keyboard.press("Control+Z")
