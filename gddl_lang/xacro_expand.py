@@ -93,14 +93,15 @@ def expand(path: str, args: tuple[tuple[str, str], ...], search: tuple = ((), ()
 
 def main() -> None:
     """The child: one request (JSON) on stdin, its XacroResult (JSON) on stdout."""
-    try:        # (POSIX; where a limit cannot be set, the parent's timeout still holds)
-        import resource
-        resource.setrlimit(resource.RLIMIT_AS, (XACRO_MEMORY, XACRO_MEMORY))
-        # a CPU limit too: a child whose parent was killed must not spin on by itself
-        cpu = int(XACRO_SECONDS) + 5
-        resource.setrlimit(resource.RLIMIT_CPU, (cpu, cpu + 5))
-    except (ImportError, ValueError, OSError):
-        pass
+    # Memory, and CPU time: a child whose parent was killed must not spin on by itself.
+    # (POSIX; where the OS refuses a limit, the parent's timeout still holds.)
+    cpu = int(XACRO_SECONDS) + 5
+    for name, limit in (("RLIMIT_AS", (XACRO_MEMORY, XACRO_MEMORY)), ("RLIMIT_CPU", (cpu, cpu + 5))):
+        try:
+            import resource
+            resource.setrlimit(getattr(resource, name), limit)
+        except (ImportError, AttributeError, ValueError, OSError):
+            pass
     request = json.loads(sys.stdin.buffer.read())
     result = _expand_here(request["path"], tuple(tuple(a) for a in request["args"]),
                           (tuple(request["search"][0]), tuple(request["search"][1])), tuple(request["roots"]))
