@@ -371,7 +371,8 @@ def _lower(root, data: bytes, path: str, search: tuple = ((), ()),
                   if xacro_sources else root.sourceline) or 1
     robot_span = Span(path, 0, 0, robot_line - 1, 0, robot_line - 1, 0)
     return UrdfRobot(name=robot_name, qname=robot_name, span=robot_span, name_span=robot_span,
-                     links=tuple(links), joints=tuple(joints), root=root_link)
+                     links=tuple(links), joints=tuple(joints), root=root_link,
+                     expanded=bytes(data) if xacro_sources else None)
 
 
 def _geometry(collision, urdf: Path, package_path: tuple[str, ...] = ()) -> UrdfGeometry | None:

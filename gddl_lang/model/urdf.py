@@ -5,7 +5,7 @@ stays hashable and immutable; `numpy.array(t)` gives the matrix.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from .base import Decl
 
@@ -58,10 +58,14 @@ class UrdfJoint(Decl):
 
 @dataclass(frozen=True, kw_only=True, eq=False)
 class UrdfRobot(Decl):
+    """A robot of a URDF file; `expanded` is the URDF text an `.xacro` file expanded to
+    (what the robot was read from; None for a `.urdf`)."""
+
     KIND = "robot"
     links: tuple[UrdfLink, ...]
     joints: tuple[UrdfJoint, ...]
     root: str | None
+    expanded: bytes | None = field(default=None, repr=False)
 
     def children(self) -> tuple[Decl, ...]:
         return self.links + self.joints

@@ -175,10 +175,9 @@ def _damp_actuators(model: mujoco.MjModel) -> None:
 
 def _robot_spec(robot: m.UrdfRobot) -> mujoco.MjSpec:
     path = urdf_path(robot)
-    if path.suffix.lower() != ".urdf":
-        raise ModelError(f"{path.name}: physics validation reads .urdf files only (expand xacro first)")
-    try:
-        spec = mujoco.MjSpec.from_file(str(path))
+    try:     # an .xacro robot: the URDF it expanded to (the same text the planner read)
+        spec = (mujoco.MjSpec.from_string(robot.expanded.decode("utf-8")) if robot.expanded is not None
+                else mujoco.MjSpec.from_file(str(path)))
     except Exception as error:
         raise ModelError(f"MuJoCo cannot read {path.name}: {error}") from None
     spec.compiler.fusestatic = False

@@ -147,3 +147,35 @@ def test_an_object_without_mass_is_not_replayed_and_says_why(tmp_path):
     grasp = planned(*MUG, 20).grasps[0]
     physics = validate_grasp(problem, grasp)
     assert not physics.held and physics.tests == () and "no mass" in physics.reason
+
+
+def test_a_hand_from_an_xacro_file_is_replayed_like_its_urdf(tmp_path):
+    """The gripper imported as an .xacro (its URDF with an xacro property) replays from
+    the URDF it expands to: the same numbers as the .urdf."""
+    import shutil
+
+    from gddl_lang.analysis import analyze
+    from planner.problem.build import build_problem
+
+    from .workspace import EXAMPLES
+    for name in ("mug", "hands"):
+        shutil.copytree(EXAMPLES / name, tmp_path / name)
+    urdf = tmp_path / "hands" / "urdf" / "parallel_gripper.urdf"
+    text = urdf.read_text()
+    xacro = text.replace("<robot ", '<robot xmlns:xacro="http://www.ros.org/wiki/xacro" ', 1)
+    xacro = xacro.replace('name="left_finger_joint"', 'name="${side}_finger_joint"', 1)
+    xacro = xacro.replace("<link ", '<xacro:property name="side" value="left"/>\n  <link ', 1)
+    assert xacro.count("${side}") == 1
+    (urdf.parent / "parallel_gripper.urdf.xacro").write_text(xacro)
+    gddl = tmp_path / "hands" / "parallel_gripper.gddl"
+    gddl.write_text(gddl.read_text().replace('"urdf/parallel_gripper.urdf"', '"urdf/parallel_gripper.urdf.xacro"'))
+    roots = [tmp_path / "mug", tmp_path / "hands"]
+    analysis = analyze(roots)
+    assert not analysis.errors, analysis.errors
+    problem = build_problem(analysis, "gripper_carry_mug", roots)
+    from planner.physics.validate import robots
+    assert robots(problem)[1].expanded is not None
+    grasp = planned(*MUG, 20).grasps[0]
+    from_xacro, from_urdf = validate_grasp(problem, grasp), validate_grasp(problem_of(*MUG), grasp)
+    assert from_xacro.reason is None and from_xacro.held
+    assert from_xacro.tests == from_urdf.tests
