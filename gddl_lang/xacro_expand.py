@@ -81,10 +81,10 @@ def expand(path: str, args: tuple[tuple[str, str], ...], search: tuple = ((), ()
         return XacroResult(None, (path,), XacroError(f"cannot run the xacro expansion: {err}", path, None))
     try:
         answer = json.loads(done.stdout)
-    except ValueError:
-        lines = done.stderr.decode("utf-8", "replace").strip().splitlines()
-        why = ("it needed more than " f"{XACRO_MEMORY >> 20} MiB of memory" if "MemoryError" in done.stderr.decode(
-            "utf-8", "replace") else (lines[-1] if lines else f"exit code {done.returncode}"))
+    except ValueError:      # the child died (a limit it hit outside the expansion, a crash)
+        err = done.stderr.decode("utf-8", "replace").strip().splitlines()
+        why = (f"it needed more than {XACRO_MEMORY >> 20} MiB of memory" if any("MemoryError" in e for e in err)
+               else err[-1] if err else f"exit code {done.returncode}")
         return XacroResult(None, (path,), XacroError(f"the expansion failed: {why}", path, None))
     error = answer["error"]
     return XacroResult(answer["xml"].encode("utf-8") if answer["xml"] is not None else None,
