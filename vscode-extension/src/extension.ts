@@ -182,7 +182,7 @@ class ServerController implements vscode.Disposable {
       args: cmd.args,
       options: { cwd: cmd.cwd, env: process.env },
     };
-    const watcher = vscode.workspace.createFileSystemWatcher('**/*.{gddl,urdf}');
+    const watcher = vscode.workspace.createFileSystemWatcher('**/{*.gddl,*.urdf,*.xacro,.gddlignore}');
     this.clientDisposables.push(watcher);
     const clientOptions: LanguageClientOptions = {
       documentSelector: [

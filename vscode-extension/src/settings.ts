@@ -41,8 +41,8 @@ export interface GddlSettings {
   /**
    * Glob patterns (fnmatch-style) matched against the path of each `.gddl` file
    * relative to its workspace folder, with a leading `/` (e.g. `/tests/cases/a.gddl`);
-   * matching files are not part of the analysed workspace. The server reads them when
-   * it scans the workspace, so a change takes effect after a restart of the server.
+   * matching files are not part of the analysed workspace. A change takes effect at
+   * once: the server lists the workspace again.
    */
   exclude: string[];
 }

@@ -72,8 +72,9 @@ describe('package.json', () => {
     const doc: string = exclude.markdownDescription;
     assert.ok(doc, 'has a markdownDescription');
     assert.match(doc, /relative to its workspace folder, with a leading `\/`/);
-    const restart = pkg.contributes.commands.find((c: any) => c.command === 'gddl.restartServer');
-    assert.ok(doc.includes(`${restart.category}: ${restart.title}`), 'names the restart command as the palette shows it');
+    // the server lists the workspace again when the setting changes: no restart to ask for
+    assert.match(doc, /takes effect at once/);
+    assert.ok(!/Restart Language Server/.test(doc), 'asks for no restart');
   });
 
   it('registers every contributed command in extension.ts', () => {
