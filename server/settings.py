@@ -13,6 +13,7 @@ DEFAULT_EXCLUDE = ("**/node_modules/**", "**/.*/**")
 MAX_SAMPLES = 100_000          # plan samples (settings and command arguments)
 MAX_SEED = 2**31 - 1
 MAX_PHYSICS = 1_000            # grasps replayed in physics after a plan
+MAX_WORKERS = 64               # processes of one plan
 MAX_DEBOUNCE_MS = 10_000
 MAX_EXCLUDE = 1_000            # globs, each at most 1,000 characters
 
@@ -28,6 +29,7 @@ class Settings:
     show_messages: bool = True    # tell a plan's outcome with window/showMessage
     package_path: tuple[str, ...] = ()   # folders searched first for package:// packages
     physics: int = 0              # replay the best N grasps of a plan in MuJoCo (0: none)
+    workers: int = 1              # processes a plan runs on (planner.workers; the same grasps)
 
 
 DEFAULTS = Settings()
@@ -81,6 +83,7 @@ def parse_options(options: Any, base: Settings = DEFAULTS) -> tuple[Settings, li
         "samples": number(plan, "samples", "plan.samples", 1, MAX_SAMPLES, base.samples, DEFAULTS.samples),
         "seed": number(plan, "seed", "plan.seed", 0, MAX_SEED, base.seed, DEFAULTS.seed),
         "physics": number(plan, "physics", "plan.physics", 0, MAX_PHYSICS, base.physics, DEFAULTS.physics),
+        "workers": number(plan, "workers", "plan.workers", 1, MAX_WORKERS, base.workers, DEFAULTS.workers),
     }
     for key, name in (("showReport", "show_report"), ("showMessages", "show_messages")):
         if key in plan:

@@ -171,6 +171,7 @@ async def run_plan(server, arg) -> dict:
             "roots": server.roots or [str(Path(path).parent)], "files": _files(server),
             "overlays": _overlays(server), "spec": spec.qname,
             "samples": samples, "seed": seed, "physics": server.settings.physics,
+            "workers": server.settings.workers,
             "out": str(out), "report": str(report),
             "settings": dict(server.settings.planner), "package_path": list(server.package_path())})
     finally:

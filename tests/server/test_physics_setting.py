@@ -1,9 +1,10 @@
-"""gddl.plan.physics: how many planned grasps the server's plan job replays in MuJoCo."""
+"""gddl.plan.physics (how many planned grasps the plan job replays in MuJoCo) and
+gddl.plan.workers (how many processes a plan runs on)."""
 from __future__ import annotations
 
 import pytest
 
-from server.settings import MAX_PHYSICS, parse_options
+from server.settings import MAX_PHYSICS, MAX_WORKERS, parse_options
 
 
 @pytest.mark.parametrize("value, expected, warned", [
@@ -19,3 +20,12 @@ def test_plan_physics_defaults_to_none_and_keeps_the_previous_value():
     assert parse_options({})[0].physics == 0
     previous = parse_options({"plan": {"physics": 4}})[0]
     assert parse_options({"plan": {"samples": 10}}, previous)[0].physics == 4
+
+
+@pytest.mark.parametrize("value, expected, warned", [
+    (2, 2, False), ("4", 4, False), (0, 1, True), (10**6, MAX_WORKERS, True), ("many", 1, True)])
+def test_plan_workers_is_validated_and_defaults_to_one(value, expected, warned):
+    assert parse_options({})[0].workers == 1
+    settings, warnings = parse_options({"plan": {"workers": value}})
+    assert settings.workers == expected
+    assert bool(warnings) == warned and all("gddl.plan.workers" in w for w in warnings)

@@ -199,3 +199,30 @@ async def test_the_job_plans_the_workspace_the_server_sees(tmp_path):
     finally:
         await client.shutdown_session()
         await client.stop()
+
+
+async def test_gddl_plan_workers_runs_the_plan_on_several_processes_with_the_serial_grasps(client, workspace_dir):
+    def grasps(result):
+        data = json.loads(Path(result["result"]).read_text())
+        return [(g["sample"], g["score"], g["wrist_pose"]) for g in data["grasps"]]
+
+    serial = await client.workspace_execute_command_async(plan_args(workspace_dir, SPEC, 40))
+    assert serial["status"] == "done", serial
+    expected = grasps(serial)
+    client.workspace_did_change_configuration(lsp.DidChangeConfigurationParams(
+        settings={"gddl": {"plan": {"workers": 2}}}))
+    try:
+        running = asyncio.ensure_future(client.workspace_execute_command_async(plan_args(workspace_dir, SPEC, 40)))
+        most = 0
+        for _ in range(1200):             # at most 60 s
+            most = max(most, len(job_pids()))
+            if running.done():
+                break
+            await asyncio.sleep(0.05)
+        result = await running
+        assert result["status"] == "done", result
+        assert most >= 2                  # the job and its forked worker
+        assert grasps(result) == expected
+    finally:
+        client.workspace_did_change_configuration(lsp.DidChangeConfigurationParams(
+            settings={"gddl": {"plan": {"workers": 1}}}))

@@ -33,6 +33,8 @@ export interface GddlSettings {
     contactModel?: ContactModel;
     /** The best N planned grasps are replayed in MuJoCo physics (the server's default: 0). */
     physics?: number;
+    /** Processes a plan runs on (the server's default: 1); the grasps are the same. */
+    workers?: number;
   };
   diagnostics: {
     /** Delay after the last edit before re-analysis, in milliseconds (integer >= 0). */
@@ -61,6 +63,7 @@ const LIMITS = {
   samples: { min: 1, max: 100_000 },
   seed: { min: 0, max: Number.MAX_SAFE_INTEGER },
   physics: { min: 0, max: 1000 },
+  workers: { min: 1, max: 64 },
   debounceMs: { min: 0, max: 10_000 },
   coneEdges: { min: 3, max: 64 },
 } as const;
@@ -206,6 +209,10 @@ function parsePlanner(get: SettingGetter, problems: string[]): Partial<GddlSetti
   const physics = get('plan.physics');
   if (physics !== undefined && physics !== null) {
     out.physics = parseInteger('plan.physics', physics, 0, LIMITS.physics, problems);
+  }
+  const workers = get('plan.workers');
+  if (workers !== undefined && workers !== null) {
+    out.workers = parseInteger('plan.workers', workers, 1, LIMITS.workers, problems);
   }
   const model = get('plan.contactModel');
   if (model !== undefined && model !== null && model !== '') {

@@ -238,6 +238,14 @@ describe('planner settings', () => {
     assert.match(problems[0], /plan\.physics/);
   });
 
+  it('passes plan.workers (processes of a plan) through, clamped to 1..64', () => {
+    assert.deepEqual(readSettings(getterOf({ 'plan.workers': 2 })).settings.plan, { samples: 200, seed: 0, workers: 2 });
+    const { settings, problems } = readSettings(getterOf({ 'plan.workers': 0 }));
+    assert.equal(settings.plan.workers, 1);
+    assert.equal(problems.length, 1);
+    assert.match(problems[0], /plan\.workers/);
+  });
+
   it('refuses malformed planner settings with a reason', () => {
     const { settings, problems } = readSettings(
       getterOf({ 'plan.contactThreshold': '0.3', 'plan.closingTolerance': 5, 'plan.contactModel': 'sticky', 'plan.coneEdges': 1 }),
