@@ -176,6 +176,11 @@ class Workspace:
     def paths(self) -> list[str]:
         return sorted(p for p in self.files if p != self.stdlib_path)
 
+    def set_policy(self, policy: PathPolicy) -> None:
+        """Where imports and meshes may be read from (the workspace folders changed);
+        applied to the files the next `update` re-analyses."""
+        self._policy = policy
+
     def set_package_path(self, folders: Iterable[str]) -> Update | None:
         """Search `folders` first for `package://` packages; reloads every robot when the
         path changed (None when it did not)."""

@@ -195,6 +195,20 @@ class GddlServer(LanguageServer):
         """The workspace's files, as `gddl check` and the plan job see them."""
         return workspace_files.workspace_files(self.roots, self.settings.exclude)
 
+    def set_roots(self, roots: list[str]) -> None:
+        """The client's workspace folders changed: the path policy follows them, every file
+        is analysed again under it (imports a new folder allows, or a removed one no longer
+        does) and the workspace is listed again."""
+        self.roots = roots
+        if self.project is None:
+            return                  # the first load reads the new folders
+        self.project.set_policy(self.path_policy() or PathPolicy())
+        for path in self.project.paths():
+            if path not in self.pending:
+                self.pending[path] = self.project.files[path].syntax.text
+        self.pending_urdf |= set(self.project.importers)
+        asyncio.ensure_future(self.rescan())
+
     async def rescan(self) -> None:
         """The workspace's files again, after a `.gddlignore` or `gddl.exclude` changed:
         files now left out drop out (open documents stay), files now taken are read. A

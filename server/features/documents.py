@@ -94,6 +94,13 @@ def register(server) -> None:
                 server.set_text(change.uri, None, None)
         server.schedule()
 
+    @server.feature(lsp.WORKSPACE_DID_CHANGE_WORKSPACE_FOLDERS)
+    def did_change_folders(params: lsp.DidChangeWorkspaceFoldersParams) -> None:
+        removed = {uri_to_path(f.uri) for f in params.event.removed or ()}
+        added = [p for p in (uri_to_path(f.uri) for f in params.event.added or ()) if p]
+        roots = [r for r in server.roots if r not in removed]
+        server.set_roots(roots + [p for p in added if p not in roots])
+
     @server.feature(lsp.WORKSPACE_DID_CHANGE_CONFIGURATION)
     async def did_change_configuration(params: lsp.DidChangeConfigurationParams) -> None:
         settings = params.settings.get("gddl") if isinstance(params.settings, dict) else None

@@ -152,3 +152,23 @@ async def test_a_changed_gddlignore_or_exclude_setting_takes_effect_at_once(clie
         ignore.unlink(missing_ok=True)
         broken.unlink()
         changed(broken)
+
+
+async def test_an_added_workspace_folder_is_analysed_and_a_removed_one_dropped(client, workspace_dir, tmp_path):
+    other = tmp_path / "second_folder"
+    other.mkdir()
+    broken = other / "broken.gddl"
+    broken.write_text("broken: Object {\n")
+    folder = lsp.WorkspaceFolder(uri=other.as_uri(), name="second")
+
+    def folders(added=(), removed=()):
+        client.workspace_did_change_workspace_folders(lsp.DidChangeWorkspaceFoldersParams(
+            event=lsp.WorkspaceFoldersChangeEvent(added=list(added), removed=list(removed))))
+
+    folders(added=[folder])
+    await wait_for_diagnostics(client, broken.as_uri(), lambda ds: any(d.code == "syntax-error" for d in ds))
+    folders(removed=[folder])
+    await wait_for_diagnostics(client, broken.as_uri(), lambda ds: not ds)
+    # the first folder's files are still analysed
+    proto = (workspace_dir / "spray_bottle" / "prototype.gddl").as_uri()
+    assert [d.code for d in client.diagnostics[proto]] == ["hand-cannot-perform-task"]
