@@ -21,13 +21,13 @@ from typing import Any, Callable
 from lsprotocol import types as lsp
 from pygls.lsp.server import LanguageServer
 
-from gddl_lang import workspace_files
 from gddl_lang.analysis import STDLIB_PATH, Analysis, read_source
-from gddl_lang.paths import PathPolicy, Refused
+from gddl_lang.paths import Refused
 from gddl_lang.source import FileSyntax, parse_file
 from gddl_lang.workspace import Workspace
 
 from .convert import diagnostic, path_to_uri, uri_to_path
+from .folders import WorkspaceFolders
 from .protocol import GddlProtocol
 from .text import analysed_text
 from .positions import UTF16, Positions, span_range
@@ -43,7 +43,7 @@ FULL_GC_PERIOD = 10.0  # seconds between full collections while analyses follow 
 MAX_SOURCE_BYTES = 16 * 2**20     # a .gddl file read from disk (open documents: the message cap)
 
 
-class GddlServer(LanguageServer):
+class GddlServer(WorkspaceFolders, LanguageServer):
     def __init__(self) -> None:
         super().__init__("gddl-lsp", VERSION, text_document_sync_kind=lsp.TextDocumentSyncKind.Incremental,
                          protocol_cls=GddlProtocol)
@@ -185,55 +185,7 @@ class GddlServer(LanguageServer):
         except Exception:
             pass
 
-    # -- the workspace -----------------------------------------------------------------------
-    def excluded(self, path: str) -> bool:
-        """Whether `path` is left out by its workspace folder's `.gddlignore` or an
-        `exclude` glob (relative to the folder with a leading "/": `/tests/**`)."""
-        return workspace_files.excluded(path, self.roots, self.settings.exclude)
-
-    def discover(self) -> list[str]:
-        """The workspace's files, as `gddl check` and the plan job see them."""
-        return workspace_files.workspace_files(self.roots, self.settings.exclude)
-
-    def set_roots(self, roots: list[str]) -> None:
-        """The client's workspace folders changed: the path policy follows them, every file
-        is analysed again under it (imports a new folder allows, or a removed one no longer
-        does) and the workspace is listed again."""
-        self.roots = roots
-        if self.project is None:
-            return                  # the first load reads the new folders
-        self.project.set_policy(self.path_policy() or PathPolicy())
-        for path in self.project.paths():
-            if path not in self.pending:
-                self.pending[path] = self.project.files[path].syntax.text
-        self.pending_urdf |= set(self.project.importers)
-        asyncio.ensure_future(self.rescan())
-
-    async def rescan(self) -> None:
-        """The workspace's files again, after a `.gddlignore` or `gddl.exclude` changed:
-        files now left out drop out (open documents stay), files now taken are read. A
-        burst of changes costs at most two listings: the one running and one after it."""
-        if self.project is None:
-            return
-        if self._rescanning:
-            self._rescan_again = True
-            return
-        self._rescanning = True
-        try:
-            while True:
-                self._rescan_again = False
-                wanted = set(await asyncio.get_running_loop().run_in_executor(self.executor, self.discover))
-                for path in sorted((set(self.project.paths()) | set(self.pending)) ^ wanted):
-                    if path not in self.open_uris:
-                        self.set_text(self.uri(path), None, None)   # read if taken, dropped if left out
-                if not self._rescan_again:
-                    break
-        except Exception as err:
-            self.log_error(f"cannot list the workspace again: {err}")
-        finally:
-            self._rescanning = False
-        self.schedule()
-
+    # -- the workspace (its folders: server.folders) -----------------------------------------
     async def load(self) -> None:
         """The first analysis of every .gddl file under the roots, off the event loop."""
         loop = asyncio.get_running_loop()
@@ -252,11 +204,6 @@ class GddlServer(LanguageServer):
         except Exception as err:
             self.log_error(f"publishing the first analysis failed: {err}")
         log.info("workspace of %d files analysed in %.2f s", len(project.paths()), time.perf_counter() - started)
-
-    def path_policy(self) -> PathPolicy | None:
-        """Imports and meshes are read only inside the workspace folders and the package
-        path (gddl_lang.paths); without folders nothing is restricted."""
-        return PathPolicy.for_workspace(self.roots, cwd=False) if self.roots else None
 
     def _build(self) -> Workspace:
         texts = {}
@@ -458,12 +405,6 @@ class GddlServer(LanguageServer):
             self.project.package_path = self.package_path()      # every robot is reloaded
             self.pending_urdf |= set(self.project.importers)
             self.schedule()
-
-    def package_path(self) -> tuple[str, ...]:
-        """The `gddl.packagePath` folders, relative ones taken from the first workspace root."""
-        base = Path(self.roots[0]) if self.roots else Path.cwd()
-        return tuple(str((base / p).expanduser().resolve()) for p in self.settings.package_path)
-
 
 def _parse_all(changes: dict) -> dict:
     """Parse each new text (in the worker thread: parsing is pure)."""
