@@ -11,11 +11,10 @@ from __future__ import annotations
 
 import os
 import re
-import stat
 from dataclasses import dataclass
 from pathlib import Path
 
-from .paths import is_regular_file
+from .paths import Refused, read_head
 
 _NAME = re.compile(rb"<name>\s*([^<\s]+)\s*</name>")
 _MAX_CHILDREN = 500          # children of one search folder looked at for package.xml
@@ -38,14 +37,9 @@ def ros_package_path() -> tuple[str, ...]:
 def package_xml_name(folder: Path) -> str | None:
     """The `<name>` in `folder/package.xml`, if there is one (a regular file: a FIFO or a
     link to a device is not opened, so the search never blocks)."""
-    path = folder / "package.xml"
-    if not is_regular_file(path):
-        return None
     try:
-        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
-        with os.fdopen(fd, "rb") as f:
-            head = f.read(16384) if stat.S_ISREG(os.fstat(f.fileno()).st_mode) else b""   # swapped since
-    except OSError:
+        head = read_head(folder / "package.xml", 16384, "package.xml")
+    except Refused:
         return None
     match = _NAME.search(head)
     return match.group(1).decode("utf-8", "replace") if match else None

@@ -100,18 +100,24 @@ def read_bytes(path: str | os.PathLike, limit: int = MAX_SOURCE_BYTES, what: str
     if st.st_size > limit:
         raise Refused("file-too-large", f"the {what} '{shown}' has {st.st_size / MIB:.1f} MB; "
                       f"the limit is {limit // MIB} MB")
+    data = read_head(path, limit + 1, what)
+    if len(data) > limit:
+        raise Refused("file-too-large", f"the {what} '{shown}' is larger than the limit of {limit // MIB} MB")
+    return data
+
+
+def read_head(path: str | os.PathLike, count: int, what: str = "file") -> bytes:
+    """At most the first `count` bytes of a regular file, opened without blocking (a FIFO
+    or device, even one swapped in since a stat, is Refused, never waited on)."""
+    shown = os.fspath(path)
     try:
-        # O_NONBLOCK: if the file was swapped for a FIFO since the stat, open does not wait.
         fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
     except OSError as err:
         raise Refused("file-not-found", f"cannot read the {what} '{shown}': {err.strerror}") from None
     with os.fdopen(fd, "rb") as f:
         if not stat.S_ISREG(os.fstat(f.fileno()).st_mode):
             raise Refused("file-not-regular", f"the {what} '{shown}' is not a regular file; only regular files are read")
-        data = f.read(limit + 1)
-    if len(data) > limit:
-        raise Refused("file-too-large", f"the {what} '{shown}' is larger than the limit of {limit // MIB} MB")
-    return data
+        return f.read(count)
 
 
 def read_text(path: str | os.PathLike, limit: int = MAX_SOURCE_BYTES, what: str = "file",
