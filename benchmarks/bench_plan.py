@@ -11,8 +11,10 @@ hull/quality (the grasp wrench space and its criteria), and the other criteria. 
 ratio of the medians is the speed-up.
 
 Then ``--workers`` processes (default 2) plan the same samples with this tree's
-planner, forked and spawned (the built problem is sent to the workers), against the
-serial plan, best of ``--repeats``; and the grasps must be those of the serial plan.
+planner, forked, spawned, and spawned before the workspace is analysed (as ``gddl plan``
+starts them: ``planner.workers.early_crew``), against the serial plan, best of
+``--repeats``; the built problem is sent to the workers, only the plan is timed, and
+the grasps must be those of the serial plan.
 
     python benchmarks/bench_plan.py [--samples 200] [--seed 1] [--repeats 3] [--workers 2]
 
@@ -142,7 +144,8 @@ def workers(samples: int, seed: int, count: int, repeats: int) -> None:
     from planner.plan import plan
     from planner.problem.build import build_problem
 
-    analysis = analyze([str(ROOT / "examples" / "spray_bottle"), str(ROOT / "examples" / "hands")])
+    paths = [str(ROOT / "examples" / "spray_bottle"), str(ROOT / "examples" / "hands")]
+    analysis = analyze(paths)
     problem = build_problem(analysis, SPEC)
     reference = plan(analysis, SPEC, samples=samples, seed=seed, problem=problem)
     wall = best_wall(lambda: plan(analysis, SPEC, samples=samples, seed=seed, problem=problem), repeats)
@@ -157,12 +160,39 @@ def workers(samples: int, seed: int, count: int, repeats: int) -> None:
             cpu.append((after.user + after.system - before.user - before.system,
                         after.children_user + after.children_system - before.children_user - before.children_system))
         wall_k = best_wall(parallel, repeats)
-        same = all([g.wrist_pose.tolist() for g in r.grasps] == [g.wrist_pose.tolist() for g in reference.grasps]
-                   and [g.score for g in r.grasps] == [g.score for g in reference.grasps] for r in results)
+        same = all(_grasps(r) == _grasps(reference) for r in results)
         mine, children = cpu[-1]
         print(f"--workers {count} [{context}]: {wall_k:.2f} s vs {wall:.2f} s serial, speed-up "
               f"{wall / wall_k:.2f}x (goal >= 1.8x); same grasps as serial: {same}; cpu s: calling process "
               f"{mine:.2f}, children {children:.2f} (with spawn: their start-up too)")
+    cli(samples, seed, count, repeats, paths, reference)
+
+
+def _grasps(result) -> list:
+    return [(g.wrist_pose.tolist(), g.score) for g in result.grasps]
+
+
+def cli(samples: int, seed: int, count: int, repeats: int, paths: list[str], reference) -> None:
+    """`gddl plan` itself, serial and with spawned workers (which it starts before it
+    analyses the workspace: planner.workers.early_crew); the plan's wall time as the
+    command reports it, best of ``repeats`` alternated runs each."""
+    from planner.results.result import read_json
+    walls: dict[str, list[float]] = {"serial": [], "spawn": []}
+    same = True
+    with tempfile.TemporaryDirectory(prefix="gddl-bench-") as tmp:
+        for _ in range(repeats):
+            for label, extra in (("serial", []), ("spawn", ["--workers", str(count), "--start-method", "spawn"])):
+                out = Path(tmp) / f"{label}.json"
+                subprocess.run([sys.executable, "-m", "gddl_cli", "plan", *paths, "--spec", SPEC, "--samples",
+                                str(samples), "--seed", str(seed), "--quiet", "--out", str(out), *extra],
+                               cwd=ROOT, capture_output=True, check=False, timeout=1800)
+                result = read_json(out)
+                walls[label].append(result.timings["total"])
+                same &= _grasps(result) == _grasps(reference)
+    serial, spawned = min(walls["serial"]), min(walls["spawn"])
+    print(f"gddl plan --workers {count} --start-method spawn (workers started before the analysis): "
+          f"plan {spawned:.2f} s vs {serial:.2f} s serial, speed-up {serial / spawned:.2f}x (goal >= 1.8x); "
+          f"same grasps as serial: {same}")
 
 
 def main() -> None:

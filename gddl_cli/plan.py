@@ -1,4 +1,4 @@
-"""`gddl plan PATH... --spec NAME [--samples N] [--seed S] [--workers K | --scheduler ADDRESS]
+"""`gddl plan PATH... --spec NAME [--samples N] [--seed S] [--workers K [--start-method M] | --scheduler ADDRESS]
 [--out result.json] [--render grasp.png] [--physics N] [--quiet]`: plan grasps for a
 GraspSpecification and print them ranked (progress on stderr, gddl_cli.progress).
 
@@ -40,6 +40,9 @@ def add_parser(subparsers) -> None:
     p.add_argument("--samples", type=_positive, default=100, help="approach poses to sample (default 100)")
     p.add_argument("--seed", type=int, default=0, help="sampler seed (default 0)")
     p.add_argument("--workers", type=_positive, default=1, help="worker processes (default 1)")
+    p.add_argument("--start-method", choices=("fork", "spawn", "forkserver"),
+                   help="how worker processes start (default: the platform's; spawned ones start "
+                        "while the workspace is analysed)")
     p.add_argument("--scheduler", metavar="tcp://HOST:PORT",
                    help="plan on this running Dask cluster instead of local processes")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
@@ -125,6 +128,18 @@ def _check_outputs(args) -> str | None:
 
 
 def _plan(args) -> int:
+    from planner.workers import early_crew
+    # Workers that must start an interpreter (spawn, forkserver) start first, so that
+    # their start-up overlaps the analysis below; the plan ends them.
+    crew = None if args.scheduler else early_crew(args.workers, args.samples, args.start_method)
+    try:
+        return _plan_with(args, crew)
+    finally:
+        if crew is not None:
+            crew.close()
+
+
+def _plan_with(args, crew) -> int:
     # Imported when run, here and in every subcommand: a spawned plan worker imports this
     # CLI as its main module, and would pay ~0.5 s for the language core (pint, textX)
     # and SciPy before planning; `gddl check` needs no SciPy either.
@@ -161,7 +176,8 @@ def _plan(args) -> int:
                 result = _plan_on_cluster(args, built, settings, shown.update)
             else:
                 result = plan(analysis, args.spec, samples=args.samples, seed=args.seed, workers=args.workers,
-                              problem=built, settings=settings, progress=shown.update)
+                              problem=built, settings=settings, progress=shown.update,
+                              context=args.start_method, crew=crew)
     except PlanError as error:
         return _report_error(error.error)
     except ClusterError as error:

@@ -39,11 +39,11 @@ from planner.results.result import GraspResult, PlanResult, SampleFailure
 from planner.sampling.samplers import ApproachPose, sample_approaches
 from planner.settings import Settings
 from planner.closing.simulate import Simulation, Simulator
-from planner.workers import run_chunks
+from planner.workers import CHUNK, Crew, run_chunks
 
 Progress = Callable[[int, int], None]
 Cancel = Callable[[], bool]
-CHUNK = 4   # samples per worker task: small, so progress and cancellation stay prompt
+
 
 
 class PlanError(Exception):
@@ -74,11 +74,12 @@ class _Job:
 def plan(analysis, spec_name: str, samples: int = 100, seed: int = 0, workers: int = 1,
          progress: Progress | None = None, cancel: Cancel | None = None,
          settings: Settings = Settings(), edges: int | None = None,
-         problem: Problem | None = None, context: str | None = None) -> PlanResult:
+         problem: Problem | None = None, context: str | None = None, crew: Crew | None = None) -> PlanResult:
     """Ranked grasps of specification ``spec_name`` (module docstring).
 
     ``problem`` may be given when already built (for ``analysis`` and ``spec_name``);
-    ``context`` is a multiprocessing start method (default: the platform's).
+    ``context`` is a multiprocessing start method (default: the platform's); ``crew``
+    worker processes started ahead (``planner.workers.early_crew``), ended with the plan.
     Raises PlanError when the problem cannot be built or the settings are invalid,
     PlanCancelled on cancel."""
     start = time.perf_counter()
@@ -107,6 +108,8 @@ def plan(analysis, spec_name: str, samples: int = 100, seed: int = 0, workers: i
 
     done = 0
     if workers <= 1 or len(jobs) <= CHUNK:
+        if crew is not None:
+            crew.close()
         runner = _Runner(problem, settings, edges)
         for job in jobs:
             if cancel is not None and cancel():
@@ -124,7 +127,7 @@ def plan(analysis, spec_name: str, samples: int = 100, seed: int = 0, workers: i
     chunks = [jobs[i:i + CHUNK] for i in range(0, len(jobs), CHUNK)]
     runner = _Runner(problem, settings, edges)       # this process is one of the workers
     outcomes = run_chunks(partial(_Runner, problem, settings, edges), _run_with, chunks, workers, context,
-                          lambda c: _run_with(runner, c))
+                          lambda c: _run_with(runner, c), crew)
     try:
         for grasps, failed, stats, count in outcomes:
             graded.extend(grasps)

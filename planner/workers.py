@@ -13,9 +13,15 @@
 * **One BLAS thread per process** while a plan runs on several (``threadpoolctl``).
 * Results come back as ``(graded, failures, stats, count)`` per chunk, in the order
   they finish; the caller ranks them (a total order), so the plan is the serial one.
+* **Started ahead.**  A ``Crew`` may be started before the plan is known (``gddl plan``
+  starts one before it analyses the workspace): its children import the planner
+  meanwhile and then wait for the plan's chunks, so a spawned child's start-up (about
+  0.7 s) overlaps the analysis instead of the plan.  A forked child needs no start-up
+  (it inherits the planner and the problem), so it is started with the plan.
 """
 from __future__ import annotations
 
+import importlib
 import multiprocessing
 import queue
 import threading
@@ -27,37 +33,102 @@ Chunk = Sequence            # of planner.plan._Job
 Outcome = tuple[list, list, dict, int]
 _WAIT = 0.05                # s between liveness checks while waiting for children
 _MINE = 0                   # claimant id of the calling process; children are 1, 2, ...
+CHUNK = 4                   # samples per chunk: small, so progress and cancellation stay prompt
+WARM = ("planner.plan",)    # what a crew's child imports while it waits for its plan
+
+
+class Crew:
+    """``size`` child processes for one plan's chunks, started now (``start_method``
+    a multiprocessing start method, None for the platform's; ``capacity`` the most
+    chunks the plan may have).  ``job`` is ``(make_runner, run_chunk, chunks)`` when the
+    plan is known at the start (the children get it as an argument: inherited when
+    forked); otherwise each child imports ``WARM`` and waits for ``begin(job)``.
+    ``close()`` (or leaving a ``with`` block) ends the children."""
+
+    def __init__(self, size: int, start_method: str | None = None, capacity: int = 0,
+                 job: tuple | None = None) -> None:
+        ctx = multiprocessing.get_context(start_method)
+        self.forked = ctx.get_start_method() == "fork"
+        self.capacity = len(job[2]) if job is not None else capacity
+        self.counter = ctx.Value("i", 0)
+        self.claims = ctx.Array("i", [-1] * max(self.capacity, 1))
+        self.results = ctx.Queue()
+        self.ready = ctx.Value("i", 0)      # children that have imported the planner
+        self._inboxes = [None if job is not None else ctx.Queue() for _ in range(size)]
+        self.children = [ctx.Process(target=_child, args=(k + 1, job, inbox, self.counter, self.claims,
+                                                          self.results, self.ready), daemon=True)
+                         for k, inbox in enumerate(self._inboxes)]
+        self.begun = job is not None
+        self._started: list = []
+        # A spawned child reads its arguments (with a job: the pickled problem, ~200 kB)
+        # only once its interpreter has imported the planner, so start() would block on
+        # the full pipe for most of a second: spawned children start from a thread.
+        # Forked children start at once, and forking beside a running thread could copy
+        # a held lock.
+        self._starter = threading.Thread(target=_start, args=(self.children, self._started), daemon=True)
+        if self.forked:
+            _start(self.children, self._started)
+        else:
+            self._starter.start()
+
+    def can_take(self, chunks: int) -> bool:
+        return not self.begun and 0 < chunks <= self.capacity
+
+    def begin(self, job: tuple) -> None:
+        """Send ``(make_runner, run_chunk, chunks)`` to the waiting children."""
+        self.begun = True
+        for inbox in self._inboxes:
+            inbox.put(job)
+
+    def close(self) -> None:
+        """End the children (a child still waiting, or importing, is terminated)."""
+        if self._starter.is_alive():
+            self._starter.join()
+        for child in self._started:
+            if child.is_alive():
+                child.terminate()
+            child.join(timeout=5)
+        for q in [self.results] + [inbox for inbox in self._inboxes if inbox is not None]:
+            q.cancel_join_thread()      # a job never read by a terminated child must not block exit
+            q.close()
+
+    def __enter__(self) -> "Crew":
+        return self
+
+    def __exit__(self, *_) -> None:
+        self.close()
+
+
+def early_crew(workers: int, samples: int, start_method: str | None = None) -> Crew | None:
+    """A ``Crew`` for a plan of ``samples`` on ``workers`` processes, started now, when
+    its children have a start-up to hide (not forked) and the plan will use them."""
+    chunks = -(-samples // CHUNK)
+    if workers <= 1 or chunks <= 1 or multiprocessing.get_context(start_method).get_start_method() == "fork":
+        return None
+    return Crew(min(workers - 1, chunks - 1), start_method, capacity=chunks)
 
 
 def run_chunks(make_runner: Callable[[], object], run_chunk: Callable[[object, Chunk], Outcome],
                chunks: Sequence[Chunk], workers: int, context: str | None,
-               run_here: Callable[[Chunk], Outcome]) -> Iterator[Outcome]:
+               run_here: Callable[[Chunk], Outcome], crew: Crew | None = None) -> Iterator[Outcome]:
     """Outcomes of every chunk (module docstring).  A child calls ``make_runner()`` once
     (picklable: it carries the problem) and ``run_chunk(runner, chunk)`` per chunk;
-    ``run_here`` runs a chunk in this process.  Closing the iterator early
-    (cancellation) terminates the children."""
-    ctx = multiprocessing.get_context(context)
-    counter = ctx.Value("i", 0)
-    claims = ctx.Array("i", [-1] * len(chunks))
-    results = ctx.Queue()
-    children = [ctx.Process(target=_child, args=(k + 1, make_runner, run_chunk, list(chunks), counter,
-                                                 claims, results), daemon=True)
-                for k in range(max(0, min(workers - 1, len(chunks) - 1)))]
+    ``run_here`` runs a chunk in this process.  ``crew``: children started ahead (used
+    when it can take the chunks, and ended with the plan either way).  Closing the
+    iterator early (cancellation) terminates the children."""
+    job = (make_runner, run_chunk, list(chunks))
+    if crew is not None and crew.can_take(len(chunks)):
+        crew.begin(job)
+    else:
+        if crew is not None:
+            crew.close()
+        crew = Crew(max(0, min(workers - 1, len(chunks) - 1)), context, job=job)
+    counter, claims, results, children = crew.counter, crew.claims, crew.results, crew.children
     done: set[int] = set()
-    started = []
     # One BLAS thread per process: OpenBLAS's own threads on top of the processes
     # oversubscribe the cores and spin (twice the CPU time for the same work).
     limits = threadpool_limits(limits=1, user_api="blas")
-    # A spawned child reads its arguments (the pickled problem, ~200 kB) only once its
-    # interpreter has imported the planner, so start() blocks on the full pipe for most
-    # of a second: start spawned children from a thread and plan meanwhile.  Forked
-    # children start at once, and forking beside a running thread could copy a held lock.
-    starter = threading.Thread(target=_start, args=(children, started), daemon=True)
     try:
-        if ctx.get_start_method() == "fork":
-            _start(children, started)
-        else:
-            starter.start()
         while True:
             k = _claim(counter, claims, len(chunks), _MINE)
             if k is None:
@@ -72,13 +143,7 @@ def run_chunks(make_runner: Callable[[], object], run_chunk: Callable[[object, C
                 done.add(k)
                 yield run_here(chunks[k])
     finally:
-        if starter.is_alive():
-            starter.join()
-        for child in started:
-            if child.is_alive():
-                child.terminate()
-            child.join(timeout=5)
-        results.close()
+        crew.close()
         limits.restore_original_limits()
 
 
@@ -118,8 +183,15 @@ def _collect(results, done: set[int], block: bool, chunks, run_here) -> Iterator
         yield run_here(chunks[k]) if kind == "error" else payload
 
 
-def _child(who: int, make_runner, run_chunk, chunks, counter, claims, results) -> None:
+def _child(who: int, job, inbox, counter, claims, results, ready) -> None:
     threadpool_limits(limits=1, user_api="blas")
+    if job is None:         # started ahead: import the planner, then wait for the plan
+        for name in WARM:
+            importlib.import_module(name)
+        with ready.get_lock():
+            ready.value += 1
+        job = inbox.get()
+    make_runner, run_chunk, chunks = job
     runner = make_runner()
     while True:
         k = _claim(counter, claims, len(chunks), who)

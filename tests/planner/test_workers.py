@@ -10,6 +10,7 @@ import shutil
 import signal
 import subprocess
 import sys
+import time
 
 import pytest
 
@@ -19,6 +20,7 @@ from planner.problem.model import Problem
 from planner.problem.build import build_problem
 from planner.results.result import to_json
 from planner.settings import Settings
+from planner.workers import CHUNK, early_crew
 
 from .workspace import EXAMPLES, SPRAY_SPEC, analysis_of, problem_of
 
@@ -109,3 +111,62 @@ def test_cancelling_a_parallel_plan_ends_its_workers():
              cancel=lambda: True)
     assert cancelled.value.partial.candidates < 40
     assert multiprocessing.active_children() == []
+
+
+def _wait(condition, seconds: float = 120.0) -> bool:
+    deadline = time.monotonic() + seconds
+    while not condition() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    return condition()
+
+
+def test_a_crew_started_ahead_imports_the_planner_then_plans_the_serial_plan():
+    """`gddl plan` starts spawned workers before it analyses the workspace
+    (``early_crew``): they import the planner meanwhile, then plan chunks of the plan
+    they are given, with the serial result, and end with it."""
+    crew = early_crew(2, 40, "spawn")
+    assert crew is not None and len(crew.children) == 1
+    assert _wait(lambda: crew.ready.value == 1), "the spawned child never finished its imports"
+    assert crew.children[0].is_alive()          # waiting for a plan
+    analysis, problem = analysis_of("spray_bottle"), problem_of("spray_bottle", SPRAY_SPEC)
+    serial = plan(analysis, SPRAY_SPEC, samples=40, seed=2, problem=problem)
+    parallel = plan(analysis, SPRAY_SPEC, samples=40, seed=2, workers=2, problem=problem, context="spawn",
+                    crew=crew)
+    assert without_timings(parallel) == without_timings(serial)
+    assert 1 in list(crew.claims)[:40 // CHUNK]  # the child planned some chunk
+    assert not crew.children[0].is_alive()
+
+
+def test_a_crew_is_started_ahead_only_when_it_saves_a_start_up():
+    assert early_crew(2, 40, "fork") is None            # a forked child inherits the planner
+    assert early_crew(1, 40, "spawn") is None
+    assert early_crew(4, CHUNK, "spawn") is None         # one chunk: the caller plans it
+    crew = early_crew(8, 3 * CHUNK, "spawn")              # never more children than chunks but one
+    try:
+        assert len(crew.children) == 2
+    finally:
+        crew.close()
+    assert not any(child.is_alive() for child in crew.children)
+
+
+def test_an_unused_crew_ends_with_a_serial_plan_or_when_closed():
+    analysis, problem = analysis_of("spray_bottle"), problem_of("spray_bottle", SPRAY_SPEC)
+    crew = early_crew(2, 40, "spawn")
+    plan(analysis, SPRAY_SPEC, samples=2, seed=0, workers=2, problem=problem, crew=crew)    # 2 samples: serial
+    assert _wait(lambda: not crew.children[0].is_alive(), 10)
+    crew = early_crew(2, 40, "spawn")
+    crew.close()                                   # e.g. the specification had errors
+    assert not crew.children[0].is_alive()
+
+
+def test_gddl_plan_with_spawned_workers_prints_the_serial_plan(tmp_path):
+    roots = [str(EXAMPLES / "spray_bottle"), str(EXAMPLES / "hands")]
+
+    def table(*extra):
+        out = subprocess.run([sys.executable, "-m", "gddl_cli", "plan", *roots, "--spec", SPRAY_SPEC,
+                              "--samples", "12", "--seed", "4", "--quiet", *extra],
+                             capture_output=True, text=True, timeout=300, cwd=tmp_path)
+        assert out.returncode in (0, 1), out.stderr
+        lines = out.stdout.splitlines()
+        return [lines[0].rsplit(" (", 1)[0]] + lines[1:]        # without the wall time
+    assert table("--workers", "2", "--start-method", "spawn") == table()
