@@ -53,6 +53,7 @@ class ContactFinder:
         self._singles: dict[int, Obstacles] = {}
         self._meshes: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
         self._trees: dict[int, tuple[np.ndarray, cKDTree]] = {}
+        self._cells: dict[int, tuple[np.ndarray, np.ndarray]] = {}
 
     def contacts(self, poses: Mapping[str, np.ndarray]) -> tuple[tuple[Contact, ...], set[str]]:
         """Contacts of every hand link within the threshold of an object part, and
@@ -156,7 +157,7 @@ class ContactFinder:
         placed = sim.objects.placed[k]
         part = placed.part
         threshold = sim.settings.contact_threshold
-        samples = sim.surface[i] @ link_pose[:3, :3].T + link_pose[:3, 3]
+        samples = self._hand_samples(i, link_pose, k, threshold)
         # prefilters on lower bounds of the distances (exact for boxes and spheres)
         samples = samples[np.abs(self._single(k).distances(samples)[:, 0]) <= threshold]
         hand_part = sim.parts[i]
@@ -166,17 +167,34 @@ class ContactFinder:
         own = own[point_distance(hand_part.kind, hand_part.dimensions, link_pose @ hand_part.origin, own,
                                  center, hand_part.radius) <= threshold]
         first = [near.point_b] if near.point_b is not None else []
-        # the projections' normals are the object's (at smooth points; edges are redone)
-        projected = cg.primitive_surface(part.kind, part.dimensions, placed.pose, samples)
+        # the projections' normals are the object's (at smooth points; edges are redone);
+        # one query for the hand samples (projected) and the points already on the part
         others = np.vstack(first + [own]) if first or len(own) else np.zeros((0, 3))
-        own_normals = cg.primitive_surface(part.kind, part.dimensions, placed.pose, others).inward_normals
-        points = np.vstack([others[:len(first)], projected.points, others[len(first):]])
-        normals = np.vstack([own_normals[:len(first)], projected.inward_normals, own_normals[len(first):]])
+        surface = cg.primitive_surface(part.kind, part.dimensions, placed.pose, np.vstack([samples, others]))
+        m, f = len(samples), len(first)
+        points = np.vstack([others[:f], surface.points[:m], others[f:]])
+        normals = np.vstack([surface.inward_normals[m:m + f], surface.inward_normals[:m], surface.inward_normals[m + f:]])
         if not first and len(points):  # touching at 0: the closest candidate first
             d = np.abs(self._hand_query(i, link_pose, points).signed_distances)
             order = np.r_[int(np.argmin(d)), np.delete(np.arange(len(d)), int(np.argmin(d)))]
             points, normals = points[order], normals[order]
         return points, normals, cg.on_edge(part.kind, part.dimensions, placed.pose, points)
+
+    def _hand_samples(self, i: int, link_pose: np.ndarray, k: int, threshold: float) -> np.ndarray:
+        """Hand part ``i``'s surface samples (object frame, in their order) that may be
+        within ``threshold`` of object part ``k``'s distance bound: those of the cover
+        cells (``sphere_cover``) whose centre is within the threshold plus the cell's
+        reach of it.  The bound is 1-Lipschitz (a box's, cylinder's or sphere's signed
+        distance), so every other sample is farther: the filter after this one keeps
+        exactly what it would keep from all the samples, at a cell's cost."""
+        sim = self.sim
+        if i not in self._cells:
+            self._cells[i] = _sample_cells(sim.surface[i], sim.cover_centers[i])
+        owner, reach = self._cells[i]
+        rotation, origin = link_pose[:3, :3], link_pose[:3, 3]
+        d = self._single(k).distances(sim.cover_centers[i] @ rotation.T + origin)[:, 0]
+        near = (d - reach <= threshold) & (d + reach >= -threshold)
+        return sim.surface[i][near[owner]] @ rotation.T + origin
 
     def _object_samples(self, k: int, centers: np.ndarray, radius: float) -> np.ndarray:
         """Surface samples (m, 3) of object part ``k`` (object frame) within ``radius``
@@ -273,6 +291,15 @@ def regions_containing(regions: tuple[Region, ...], point: np.ndarray, link: str
         if d <= tolerance:
             out.append(r.name)
     return tuple(out)
+
+
+def _sample_cells(samples: np.ndarray, centers: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """For (m, 3) surface samples and (c, 3) cell centres (one frame): each sample's
+    nearest centre (m,) and each centre's largest distance to its samples (c,) m."""
+    distance, owner = cKDTree(centers).query(samples)
+    reach = np.zeros(len(centers))
+    np.maximum.at(reach, owner, distance)
+    return owner, reach
 
 
 def _near_border(points: np.ndarray, triangles: np.ndarray, distance: float) -> np.ndarray:
