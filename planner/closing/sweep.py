@@ -95,7 +95,7 @@ class Sweep:
         tol = self.settings.tolerance
         links = np.array([self.part_links[i] for i in parts], dtype=object)
         for _ in range(MAX_REFINE):
-            hit = np.isin(links, list(hits))
+            hit = np.array([link in hits for link in links])     # np.isin costs 10x on these few
             speed = float(bounds[hit].max()) if hit.any() else float(bounds.max())
             if (hi - lo) * speed <= tol or hi - lo <= 1e-15:
                 return lo, hits
