@@ -31,6 +31,7 @@ from planner.results.report import markdown_report, summary
 from planner.results.result import to_json
 from planner.results.scene import scene_json
 from planner.settings import make_settings
+from planner.workers import early_crew
 
 PROGRESS_INTERVAL = 0.1    # seconds between progress events
 
@@ -53,6 +54,17 @@ def workspace_analysis(request: dict):
 
 
 def run(request: dict) -> int:
+    # Spawned (or forkserver) workers start first and import while the workspace is
+    # analysed (planner.workers.early_crew; none with fork, the Linux default to 3.13).
+    crew = early_crew(int(request.get("workers", 1)), int(request.get("samples", 100)))
+    try:
+        return _run(request, crew)
+    finally:
+        if crew is not None:
+            crew.close()
+
+
+def _run(request: dict, crew) -> int:
     analysis = workspace_analysis(request)
     spec = request["spec"]
     built = build_problem(analysis, spec, request.get("roots", ()))
@@ -81,7 +93,7 @@ def run(request: dict) -> int:
             emit("progress", done=done, total=total)
     try:
         result = plan(analysis, spec, samples=samples, seed=seed, workers=int(request.get("workers", 1)),
-                      progress=progress, problem=built, settings=settings)
+                      progress=progress, problem=built, settings=settings, crew=crew)
     except PlanError as err:
         emit("refused", message=str(err), diagnostics=[])
         return 2

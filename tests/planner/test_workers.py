@@ -3,6 +3,7 @@ and never analyse the workspace again; their plans are the serial plan."""
 from __future__ import annotations
 
 import functools
+import json
 import multiprocessing
 import os
 import pickle
@@ -170,3 +171,27 @@ def test_gddl_plan_with_spawned_workers_prints_the_serial_plan(tmp_path):
         lines = out.stdout.splitlines()
         return [lines[0].rsplit(" (", 1)[0]] + lines[1:]        # without the wall time
     assert table("--workers", "2", "--start-method", "spawn") == table()
+
+
+def test_the_editor_job_with_spawned_workers_plans_the_serial_plan(tmp_path):
+    """Where the platform spawns (macOS; forkserver from Python 3.14), the editor's job
+    (planner.job) starts its workers before it analyses: the same grasps as one process."""
+    for name in ("spray_bottle", "hands"):
+        shutil.copytree(EXAMPLES / name, tmp_path / name)
+
+    def job(workers: int) -> dict:
+        out = tmp_path / f"plan-{workers}.json"
+        request = tmp_path / f"request-{workers}.json"
+        request.write_text(json.dumps({"roots": [str(tmp_path)], "spec": SPRAY_SPEC, "samples": 12, "seed": 6,
+                                       "workers": workers, "out": str(out)}))
+        code = ("import multiprocessing, sys\nif __name__ == '__main__':\n"
+                "    multiprocessing.set_start_method('spawn')\n"
+                "    from planner.job import main\n    sys.exit(main([sys.argv[1]]))")
+        done = subprocess.run([sys.executable, "-c", code, str(request)], capture_output=True, text=True,
+                              timeout=300, cwd=tmp_path)
+        assert done.returncode in (0, 1), done.stdout + done.stderr
+        assert json.loads(done.stdout.splitlines()[-1])["event"] == "done"
+        data = json.loads(out.read_text())
+        data.pop("timings")
+        return data
+    assert job(2) == job(1)
