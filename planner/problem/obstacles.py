@@ -63,10 +63,18 @@ class Obstacles:
         if box.stop > box.start:
             q = np.abs(local[:, box])
             q -= half[box]
-            inside = q.max(axis=2)
+            # max over a length-3 axis costs up to 10x these two ufuncs (same values)
+            inside = np.maximum(np.maximum(q[..., 0], q[..., 1]), q[..., 2])
             np.minimum(inside, 0.0, out=inside)
             np.maximum(q, 0.0, out=q)
-            d = np.sqrt((q * q).sum(axis=2))
+            if len(points) > 64:    # the same sum, in the same order, without the slow reduction
+                x, y, z = q[..., 0], q[..., 1], q[..., 2]
+                d = x * x
+                d += y * y
+                d += z * z
+                np.sqrt(d, out=d)
+            else:
+                d = np.sqrt((q * q).sum(axis=2))
             d += inside
             out[:, box] = d
         if cyl.stop > cyl.start:
