@@ -175,12 +175,25 @@ def mesh(vertices: np.ndarray, faces: np.ndarray) -> Geometry:
     return Geometry("mesh", (), model, v.copy(), f.astype(np.int64))
 
 
-def collision_object(geometry: Geometry, pose: np.ndarray | None = None) -> CollisionObject:
+def collision_object(geometry: Geometry, pose: np.ndarray | None = None, *,
+                     rigid: bool = False) -> CollisionObject:
     """Place ``geometry`` in the world with a rigid (4, 4) pose (default
-    identity).  Cheap: the geometry (and a mesh's BVH) is shared."""
-    t = _rigid_pose(np.eye(4) if pose is None else pose)
+    identity).  Cheap: the geometry (and a mesh's BVH) is shared.  ``rigid=True``
+    skips the check that the pose is rigid and finite, for poses the caller made
+    from rigid ones (forward kinematics: thousands per plan, the check is most of
+    the cost)."""
+    if rigid and pose is not None:
+        t = np.array(pose, dtype=float)
+        t.setflags(write=False)
+    else:
+        t = _rigid_pose(np.eye(4) if pose is None else pose)
     obj = fcl.CollisionObject(geometry._fcl, fcl.Transform(t[:3, :3], t[:3, 3]))
     return CollisionObject(geometry, t, obj)
+
+
+def rigid(pose: np.ndarray) -> np.ndarray:
+    """``pose`` as a read-only (4, 4) array; ValueError unless it is finite and rigid."""
+    return _rigid_pose(pose)
 
 
 def collide(a: CollisionObject, b: CollisionObject) -> bool:

@@ -176,13 +176,14 @@ class Simulator(Sweep):
     def close_from(self, choice: ChoiceModel, wrist: np.ndarray) -> Simulation:
         """Close the hand at a fixed ``wrist`` pose (no approach) and collect contacts."""
         closing = self._closing(choice)
-        values, stops = self._close(closing, np.asarray(wrist, dtype=float))
+        wrist = col.rigid(wrist)          # the poses below it are not checked again
+        values, stops = self._close(closing, wrist)
         poses = link_poses(self.tree, values, wrist, follow_mimics=False)
         contacts, penetrating = self._contacts(poses)
         joints = dict(values)
         ok = not penetrating
         return Simulation(ok, None if ok else f"hand link(s) {', '.join(sorted(penetrating))} penetrate the object",
-                          np.asarray(wrist, dtype=float), joints, contacts, poses, 0.0, stops)
+                          wrist.copy(), joints, contacts, poses, 0.0, stops)
 
     def intersecting_links(self, placed: PlacedPart, poses: Mapping[str, np.ndarray]) -> list[str]:
         """Hand links whose collision geometry intersects ``placed`` (object frame;
@@ -209,13 +210,14 @@ class Simulator(Sweep):
 
     def make_object(self, part: Part, pose: np.ndarray) -> col.CollisionObject:
         """An FCL object for ``part`` with geometry pose ``pose`` (counted); the
-        last one made for each part is reused while its pose stays the same."""
+        last one made for each part is reused while its pose stays the same.  The
+        pose is not checked: it comes from forward kinematics of a checked wrist."""
         key = id(part)
         cached = self._posed.get(key)
         if cached is not None and np.array_equal(cached.pose, pose):
             return cached
         self.counts["objects"] += 1
-        obj = col.collision_object(part.geometry, pose)
+        obj = col.collision_object(part.geometry, pose, rigid=True)    # poses from forward kinematics
         self._posed[key] = obj
         return obj
 

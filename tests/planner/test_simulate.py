@@ -122,6 +122,16 @@ def placement(choice, wrist):
     return wrist @ spray_problem().hand.subconfigurations[choice.main].grasp_frame
 
 
+def test_a_wrist_that_is_not_rigid_is_refused(simulator, choice):
+    """The hand's FCL objects are posed without a check of their own (forward kinematics
+    of a rigid wrist is rigid), so the wrist itself is checked."""
+    scaled = verified_wrist().copy()
+    scaled[:3, :3] *= 1.01
+    with pytest.raises(ValueError, match="rigid"):
+        simulator.close_from(choice, scaled)
+    assert simulator.close_from(choice, verified_wrist()).ok
+
+
 def test_verified_pose_closes_into_the_notes_contacts(simulator, choice):
     """URDF_NOTES: at the verified wrist the proximals end 0.4 mm off the neck at 0 rad;
     they close on past 0 until they touch (0.4 mm at a ~70 mm arm is ~0.006 rad), the
