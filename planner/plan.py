@@ -157,18 +157,26 @@ def sample_jobs(problem: Problem, samples: int, seed: int) -> list[_Job]:
     return jobs
 
 
-def run_jobs(problem: Problem, settings: Settings, jobs: Sequence[_Job]
+def run_jobs(problem: Problem, settings: Settings, jobs: Sequence[_Job], runner: _Runner | None = None
              ) -> tuple[list[tuple[int, GraspResult]], list[SampleFailure], dict[str, float]]:
     """Simulate and evaluate ``jobs`` (from ``sample_jobs``) of ``problem`` in this process,
-    e.g. one chunk of a plan in a distributed task.
+    e.g. one chunk of a plan in a distributed task, with ``runner`` (``new_runner`` of the
+    same problem and settings, kept between chunks) or a new one.
 
     Returns ``(graded, failures, stats)``: ``graded`` the (sample index, unranked grasp)
     pairs of the candidates, ``failures`` the samples without one, ``stats`` the timings
     and counts of this chunk (``kinematics``, ``collision``, ``hull``, ``simulate``,
     ``evaluate`` in seconds; ``queries``, ``objects``).  ``rank`` orders the pooled grasps
     of every chunk; the result is that of ``plan`` with the same samples and seed."""
-    graded, failures, stats, _ = _run_with(_Runner(problem, settings, settings.cone_edges), jobs)
+    graded, failures, stats, _ = _run_with(runner or new_runner(problem, settings), jobs)
     return graded, failures, stats
+
+
+def new_runner(problem: Problem, settings: Settings) -> _Runner:
+    """What ``run_jobs`` runs chunks with: the problem's simulator, whose setup (the hand's
+    covers and surface samples, the object's sample trees) costs as much as a few samples,
+    so a process that runs many chunks of one problem keeps it (not thread-safe)."""
+    return _Runner(problem, settings, settings.cone_edges)
 
 
 def empty_timings(problem: float, sampling: float) -> dict[str, float]:

@@ -8,17 +8,20 @@ seed, however many chunks and workers there are.
 from __future__ import annotations
 
 import math
+import threading
 from dataclasses import dataclass
 from typing import Sequence
 
 from planner.batch.payload import load_problem
-from planner.plan import run_jobs
+from planner.plan import new_runner, run_jobs
 from planner.results.result import GraspResult, SampleFailure
 from planner.settings import Settings
 
 MIN_CHUNK = 2       # samples per task at least: a task costs a few ms of scheduling
 MAX_CHUNK = 25      # and at most: a killed worker loses at most this much work
 TASKS_PER_WORKER = 4
+RUNNERS = 4         # runners kept per worker thread, newest last
+_THREAD = threading.local()     # a Dask worker may run tasks in several threads; a runner is not thread-safe
 
 
 @dataclass(frozen=True)
@@ -48,5 +51,21 @@ def run_chunk(key: str, payload: bytes, settings: Settings, jobs: list) -> Chunk
     """Run ``jobs`` of the problem in ``payload`` (``payload.dump_problem`` bytes with
     digest ``key``) in this process; the problem is unpickled once per process."""
     problem = load_problem(payload, key)
-    graded, failures, stats = run_jobs(problem, settings, jobs)
+    graded, failures, stats = run_jobs(problem, settings, jobs, runner=_runner(key, problem, settings))
     return ChunkResult(key, tuple(graded), tuple(failures), dict(stats), len(jobs))
+
+
+def _runner(key: str, problem, settings: Settings):
+    """This thread's runner for the problem with payload digest ``key`` and ``settings``:
+    made once, so the simulator's setup is not paid again for every chunk (it cost about
+    as much as the samples of a 2-sample chunk)."""
+    runners = getattr(_THREAD, "runners", None)
+    if runners is None:
+        runners = _THREAD.runners = {}
+    runner = runners.pop((key, settings), None)
+    if runner is None or runner.problem is not problem:
+        runner = new_runner(problem, settings)
+    runners[(key, settings)] = runner
+    while len(runners) > RUNNERS:
+        runners.pop(next(iter(runners)))
+    return runner

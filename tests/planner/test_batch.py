@@ -248,3 +248,37 @@ def test_a_worker_killed_mid_batch_loses_nothing(cluster, tmp_path):
         want = json.loads(json.dumps(to_json(plan(analysis, spec, samples=samples, seed=SEED))))
         assert without_timings(got) == without_timings(want)
     assert {e.status for e in report.entries.values()} == {"planned"}
+
+
+def test_a_worker_thread_keeps_the_simulator_of_a_problem_between_chunks():
+    """Building a simulator (covers, surface samples, sample trees) costs as much as a few
+    samples, so a worker thread keeps one per problem and settings; the chunks give what
+    one run of all their jobs gives, and another thread builds its own (not thread-safe)."""
+    import threading
+
+    from planner.batch import chunks
+    from planner.batch.payload import digest, dump_problem, load_problem
+    from planner.plan import run_jobs, sample_jobs
+
+    from .workspace import problem_of
+    problem = problem_of("spray_bottle", SPRAY_SPEC)
+    data = dump_problem(problem)
+    key, settings = digest(data), Settings()
+    jobs = sample_jobs(problem, 8, 3)
+    first = chunks.run_chunk(key, data, settings, jobs[:4])
+    kept = chunks._runner(key, load_problem(data, key), settings)
+    second = chunks.run_chunk(key, data, settings, jobs[4:])
+    assert chunks._runner(key, load_problem(data, key), settings) is kept
+    assert kept.simulator.counts["queries"] > 0          # it ran both chunks
+    other = []
+    thread = threading.Thread(target=lambda: other.append(chunks._runner(key, load_problem(data, key), settings)))
+    thread.start()
+    thread.join(timeout=60)
+    assert other and other[0] is not kept
+    assert chunks._runner(key, load_problem(data, key), Settings(cone_edges=6)) is not kept
+    graded, failures, _ = run_jobs(problem_of("spray_bottle", SPRAY_SPEC), settings, jobs)
+
+    def grasps(pairs):
+        return [(i, g.score, g.passed, g.wrist_pose.tolist()) for i, g in pairs]
+    assert grasps(first.graded + second.graded) == grasps(graded)
+    assert [f.sample for f in first.failures + second.failures] == [f.sample for f in failures]
