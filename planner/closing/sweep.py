@@ -162,8 +162,8 @@ class Sweep:
         cell of the truth) where the row's bound is below ``FINE_RANGE``; the
         obstacles' point distances are exact."""
         coarse = self._cover_bounds(parts, poses, obstacles, self.coarse_centers, self.coarse_radii)
-        near = [a for a in range(len(parts)) if coarse[a].min() <= FINE_RANGE]
-        if near:
+        near = np.nonzero(coarse.min(axis=1) <= FINE_RANGE)[0]      # one call, not one per part
+        if near.size:
             fine = self._cover_bounds([parts[a] for a in near], poses, obstacles,
                                       self.cover_centers, self.cover_radii)
             coarse[near] = np.maximum(coarse[near], fine)
