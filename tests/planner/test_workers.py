@@ -160,6 +160,17 @@ def test_an_unused_crew_ends_with_a_serial_plan_or_when_closed():
     assert not crew.children[0].is_alive()
 
 
+def test_a_crew_too_small_for_the_plan_is_ended_and_the_plan_starts_its_own():
+    analysis, problem = analysis_of("spray_bottle"), problem_of("spray_bottle", SPRAY_SPEC)
+    crew = early_crew(2, 2 * CHUNK, "spawn")             # room for 2 chunks; the plan has 4
+    serial = plan(analysis, SPRAY_SPEC, samples=4 * CHUNK, seed=1, problem=problem)
+    parallel = plan(analysis, SPRAY_SPEC, samples=4 * CHUNK, seed=1, workers=2, problem=problem,
+                    context="spawn", crew=crew)
+    assert without_timings(parallel) == without_timings(serial)
+    assert list(crew.claims) == [-1, -1] and not crew.children[0].is_alive()
+    assert multiprocessing.active_children() == []
+
+
 def test_gddl_plan_with_spawned_workers_prints_the_serial_plan(tmp_path):
     roots = [str(EXAMPLES / "spray_bottle"), str(EXAMPLES / "hands")]
 
