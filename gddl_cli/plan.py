@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import os
 import sys
+from contextlib import nullcontext
 from pathlib import Path
 
 import numpy as np
@@ -132,11 +133,8 @@ def _plan(args) -> int:
     # Workers that must start an interpreter (spawn, forkserver) start first, so that
     # their start-up overlaps the analysis below; the plan ends them.
     crew = None if args.scheduler else early_crew(args.workers, args.samples, args.start_method)
-    try:
+    with crew or nullcontext():
         return _plan_with(args, crew)
-    finally:
-        if crew is not None:
-            crew.close()
 
 
 def _plan_with(args, crew) -> int:

@@ -186,14 +186,9 @@ def collision_object(geometry: Geometry, pose: np.ndarray | None = None, *,
         t = np.array(pose, dtype=float)
         t.setflags(write=False)
     else:
-        t = _rigid_pose(np.eye(4) if pose is None else pose)
+        t = rigid_pose(np.eye(4) if pose is None else pose)
     obj = fcl.CollisionObject(geometry._fcl, fcl.Transform(t[:3, :3], t[:3, 3]))
     return CollisionObject(geometry, t, obj)
-
-
-def rigid(pose: np.ndarray) -> np.ndarray:
-    """``pose`` as a read-only (4, 4) array; ValueError unless it is finite and rigid."""
-    return _rigid_pose(pose)
 
 
 def collide(a: CollisionObject, b: CollisionObject) -> bool:
@@ -313,9 +308,10 @@ def _positive(values, count: int, name: str) -> tuple[float, ...]:
     return tuple(float(x) for x in arr)
 
 
-def _rigid_pose(pose: np.ndarray) -> np.ndarray:
-    # Called for every FCL object the planner creates (thousands per plan): the checks
-    # run on Python floats, which for a 4x4 matrix is several times cheaper than numpy's
+def rigid_pose(pose: np.ndarray) -> np.ndarray:
+    """``pose`` as a read-only (4, 4) array; ValueError unless it is finite and rigid."""
+    # Called for every checked pose (each FCL object but the hand's, whose poses come from
+    # forward kinematics of a checked wrist): the checks run on Python floats, which for a 4x4 matrix is several times cheaper than numpy's
     # per-call overhead (np.allclose alone cost more than the FCL query).
     t = np.asarray(pose, dtype=float)
     if t.shape != (4, 4):

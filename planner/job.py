@@ -19,6 +19,7 @@ import os
 import sys
 import time
 import traceback
+from contextlib import nullcontext
 from pathlib import Path
 
 from gddl_lang.analysis import analyze, parse_sources, with_diagnostics
@@ -57,11 +58,8 @@ def run(request: dict) -> int:
     # Spawned (or forkserver) workers start first and import while the workspace is
     # analysed (planner.workers.early_crew; none with fork, the Linux default to 3.13).
     crew = early_crew(int(request.get("workers", 1)), int(request.get("samples", 100)))
-    try:
+    with crew or nullcontext():
         return _run(request, crew)
-    finally:
-        if crew is not None:
-            crew.close()
 
 
 def _run(request: dict, crew) -> int:

@@ -45,7 +45,6 @@ Progress = Callable[[int, int], None]
 Cancel = Callable[[], bool]
 
 
-
 class PlanError(Exception):
     """The specification cannot be planned; ``error`` says why (with diagnostics)."""
 

@@ -176,7 +176,7 @@ class Simulator(Sweep):
     def close_from(self, choice: ChoiceModel, wrist: np.ndarray) -> Simulation:
         """Close the hand at a fixed ``wrist`` pose (no approach) and collect contacts."""
         closing = self._closing(choice)
-        wrist = col.rigid(wrist)          # the poses below it are not checked again
+        wrist = col.rigid_pose(wrist)        # the poses below it are not checked again
         values, stops = self._close(closing, wrist)
         poses = link_poses(self.tree, values, wrist, follow_mimics=False)
         contacts, penetrating = self._contacts(poses)
