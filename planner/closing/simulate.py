@@ -55,7 +55,7 @@ from typing import Mapping
 import numpy as np
 
 from planner import collision as col
-from planner.closing.sweep import MAX_STEP, Sweep
+from planner.closing.sweep import MAX_STEP, Bounded, Sweep
 from planner.contacts.finder import ContactFinder
 from planner.problem.kinematics import joint_values, link_poses, subtree_links, update_poses
 from planner.problem.obstacles import Obstacles, row_cover, sphere_cover, surface_samples
@@ -134,7 +134,8 @@ class Simulator(Sweep):
         self._closings: dict[str, _Closing] = {}
         self._posed: dict[int, col.CollisionObject] = {}
         self.counts = {"queries": 0, "objects": 0}
-        self._layouts: dict = {}      # (cover, parts) -> (row starts, radii column) for _cover_bounds
+        self._layouts: dict = {}      # (covers, parts) -> (row starts, radii column) for _cover_bounds
+        self._near = np.zeros(len(self.parts), dtype=bool)     # row bound not positive last time
         self.timings = {"kinematics": 0.0, "collision": 0.0}
         self._finder = ContactFinder(self)
 
@@ -303,7 +304,7 @@ class Simulator(Sweep):
         start, back = -approach.back, max(approach.back, 0.05)
         limit = -approach.back - self.settings.max_backoff
         while True:
-            gaps, steps, hits = self._probe(parts, poses_at(start), self.objects)
+            gaps, steps, hits = self.run(self._probe(parts, poses_at(start), self.objects))
             if not hits:
                 break
             if start <= limit + 1e-12:
@@ -311,7 +312,8 @@ class Simulator(Sweep):
                                "behind the path")
             start = max(start - back, limit)
             back *= 2.0
-        s, _ = self._advance(parts, poses_at, bounds, start, approach.forward, self.objects, (gaps, steps))
+        s, _ = self.run(self._advance(parts, poses_at, bounds, start, approach.forward, self.objects,
+                                      (gaps, steps)))
         return s, None
 
     # ---- closing --------------------------------------------------------------------
@@ -326,15 +328,18 @@ class Simulator(Sweep):
         palm = self._palm_obstacles(base, closing)
         obstacles = self._with_palm(palm)
         fixed = dict(values)
-        for group in closing.groups:
-            self._close_group(closing, list(group), base, fixed, obstacles, stops)
+        # The digits close independently: in lockstep, so that one bound computation
+        # serves a probe of each (``Sweep.run_together``).
+        self.run_together([self._close_group(closing, list(group), base, fixed, obstacles, stops)
+                           for group in closing.groups])
         values.update({j: fixed[j] for group in closing.groups for j in group})
         return values, stops
 
     def _close_group(self, closing: _Closing, moving: list[str], base: Mapping[str, np.ndarray],
-                     fixed: dict[str, float], obstacles: Obstacles, stops: dict[str, str | None]) -> None:
+                     fixed: dict[str, float], obstacles: Obstacles, stops: dict[str, str | None]) -> Bounded:
         """Close one group of joints that share links (a digit) from open to close;
-        a contact stops only the joints that move the touching link."""
+        a contact stops only the joints that move the touching link.  A generator
+        (``Bounded``); it writes its joints' values into ``fixed`` and ``stops``."""
         t = 0.0
         group = list(moving)
         while moving:
@@ -355,8 +360,8 @@ class Simulator(Sweep):
                 self.timings["kinematics"] += time.perf_counter() - t1
                 return out
 
-            u, touching = self._advance(parts, poses_at, bounds, t, 1.0, obstacles, None,
-                                        exclude=self._excluded(parts, obstacles))
+            u, touching = yield from self._advance(parts, poses_at, bounds, t, 1.0, obstacles, None,
+                                                   exclude=self._excluded(parts, obstacles))
             for j in names:
                 fixed[j] = closing.open[j] + u * (closing.close[j] - closing.open[j])
             if not touching:

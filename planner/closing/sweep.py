@@ -4,13 +4,23 @@ proven free along the motion parameter, the bracket of the first contact and its
 refinement until the exact clearance is within the tolerance (module docstring of
 ``simulate`` for the method and the FCL conventions it relies on).
 
+The advancement is written as generators: where it needs lower bounds it yields a
+``BoundRequest`` and is sent the bounds back.  ``run`` answers one sweep's requests
+as they come; ``run_together`` runs independent sweeps (the digits of one hand) in
+lockstep and answers each round's requests with one bound computation, which costs
+about what one request costs: numpy's per-call overhead, not the arithmetic, is most
+of a bound's price on these small arrays.  Each row of a bound is computed by the
+same operations whatever else is in the call, so the results are those of one call
+per request, to the last bit.
+
 Units: metres; the motion parameter t is dimensionless in [0, 1].
 """
 from __future__ import annotations
 
 import itertools
 import time
-from typing import Callable, Mapping
+from dataclasses import dataclass
+from typing import Callable, Generator, Mapping
 
 import numpy as np
 
@@ -24,6 +34,23 @@ MAX_REFINE = 200           # probes at most in one refinement (each at least hal
 # An unproven step moves every point of a part less than this fraction of the part's
 # and the nearby obstacle's thinnest extents together, so it cannot pass through.
 TUNNEL_FRACTION = 0.75
+
+
+LAYOUTS = 4096             # cached row layouts of cover bounds, at most (then started afresh)
+
+
+@dataclass(frozen=True, eq=False)
+class BoundRequest:
+    """What a sweep asks for: lower bounds (``Sweep.lower_bounds``) of ``parts`` (part
+    indices) at their link ``poses`` ((4, 4) each, object frame, one per part) to the
+    ``obstacles``."""
+
+    parts: list[int]
+    poses: list[np.ndarray]
+    obstacles: Obstacles
+
+
+Bounded = Generator[BoundRequest, np.ndarray, object]    # yields requests, is sent the bounds
 
 
 class Sweep:
@@ -46,18 +73,19 @@ class Sweep:
     def _advance(self, parts: list[int], poses_at: Callable[[float], Mapping[str, np.ndarray]],
                  bounds: np.ndarray, t0: float, t1: float, obstacles: Obstacles,
                  probe0: tuple[np.ndarray, np.ndarray] | None,
-                 exclude: np.ndarray | None = None) -> tuple[float, frozenset[str]]:
+                 exclude: np.ndarray | None = None) -> Bounded:
         """First contact of the moving ``parts`` on [t0, t1] (free at t0).
 
         ``bounds`` (n,) m per unit t; ``probe0`` the (gaps, steps) at t0 when known.
         Returns (t, touching links): the last free t within tolerance of the first
-        contact, or (t1, empty) when none occurs."""
+        contact, or (t1, empty) when none occurs.  A generator (``Bounded``): run it
+        with ``run`` or ``run_together``."""
         n = len(parts)
         if n == 0 or t1 <= t0:
             return t1, frozenset()
         bounds = np.maximum(np.asarray(bounds, dtype=float), _EPS)
         if probe0 is None:
-            gaps, steps, hits = self._probe(parts, poses_at(t0), obstacles, exclude)
+            gaps, steps, hits = yield from self._probe(parts, poses_at(t0), obstacles, exclude)
             if hits:   # touching already at the start: nothing can move
                 return t0, hits
         else:
@@ -74,11 +102,11 @@ class Sweep:
             due = np.nonzero((proven < t_next) | (check <= t_next))[0]
             if due.size == 0:
                 return t1, frozenset()
-            g, st, hits = self._probe([parts[a] for a in due], poses_at(t_next), obstacles,
-                                      exclude[due] if exclude is not None else None)
+            g, st, hits = yield from self._probe([parts[a] for a in due], poses_at(t_next), obstacles,
+                                                 exclude[due] if exclude is not None else None)
             if hits:
-                return self._refine(parts, poses_at, bounds, t_free, t_next, hits, obstacles,
-                                    exclude, last, gaps)
+                return (yield from self._refine(parts, poses_at, bounds, t_free, t_next, hits, obstacles,
+                                                exclude, last, gaps))
             last[due], gaps[due], steps[due] = t_next, g, st
             t_free = t_next
             if t_next >= t1:
@@ -86,7 +114,7 @@ class Sweep:
 
     def _refine(self, parts: list[int], poses_at, bounds: np.ndarray, lo: float, hi: float,
                 hits: frozenset[str], obstacles: Obstacles, exclude, last: np.ndarray,
-                gaps: np.ndarray) -> tuple[float, frozenset[str]]:
+                gaps: np.ndarray) -> Bounded:
         """Shrink [lo (free), hi (touching)] until the touching parts move less than
         the tolerance across it (then their clearance at lo is at most the tolerance:
         some point of theirs is inside the obstacle at hi), or until their exact FCL
@@ -101,8 +129,8 @@ class Sweep:
                 return lo, hits
             near = hit & (last == lo) & (gaps <= tol)     # a bound allows touching: FCL decides
             if near.any():
-                exact = self._clearances([parts[a] for a in np.nonzero(near)[0]], poses_at(lo), obstacles,
-                                         exclude[near] if exclude is not None else None)
+                exact = yield from self._clearances([parts[a] for a in np.nonzero(near)[0]], poses_at(lo),
+                                                    obstacles, exclude[near] if exclude is not None else None)
                 if float(exact.min()) <= tol:
                     return lo, frozenset(links[near][exact <= tol])
                 gaps[near] = exact
@@ -114,8 +142,8 @@ class Sweep:
             if due.size == 0:
                 lo = mid
                 continue
-            g, _, h = self._probe([parts[a] for a in due], poses_at(mid), obstacles,
-                                  exclude[due] if exclude is not None else None)
+            g, _, h = yield from self._probe([parts[a] for a in due], poses_at(mid), obstacles,
+                                             exclude[due] if exclude is not None else None)
             if h:
                 hi, hits = mid, h
                 continue
@@ -124,13 +152,14 @@ class Sweep:
         return lo, hits
 
     def _clearances(self, parts: list[int], poses: Mapping[str, np.ndarray], obstacles: Obstacles,
-                    exclude: np.ndarray | None) -> np.ndarray:
+                    exclude: np.ndarray | None) -> Bounded:
         """(n,) exact clearance (m, FCL) of each part to the obstacles; 0 where it
         collides.  Obstacles are visited nearest bound first and skipped once their
         lower bound exceeds the best distance found."""
         if not parts:
             return np.zeros(0)
-        bound = self.lower_bounds(parts, poses, obstacles)
+        bound = yield self._request(parts, poses, obstacles)
+        t0 = time.perf_counter()
         if exclude is not None:
             bound = np.where(exclude, np.inf, bound)
         out = np.full(len(parts), np.inf)
@@ -141,6 +170,7 @@ class Sweep:
                     break
                 d = self._distance(obj, obstacles.obj(int(k), self.make_object))
                 out[a] = min(out[a], 0.0 if d is None else d)
+        self.timings["collision"] += time.perf_counter() - t0
         return out
 
     def _distance(self, a: col.CollisionObject, b: col.CollisionObject) -> float | None:
@@ -161,39 +191,115 @@ class Sweep:
         spheres over each part, refined with its fine surface cover (within about a
         cell of the truth) where the row's bound is below ``FINE_RANGE``; the
         obstacles' point distances are exact."""
-        coarse = self._cover_bounds(parts, poses, obstacles, self.coarse_centers, self.coarse_radii)
+        return self._bounds(parts, [poses[self.part_links[i]] for i in parts], obstacles)
+
+    def _bounds(self, parts: list[int], poses: list[np.ndarray], obstacles: Obstacles) -> np.ndarray:
+        """``lower_bounds`` with one link pose per part.  The fine covers of the parts
+        whose row bound was not positive last time are taken in the same call as the
+        rows (a guess: a part that turns out near without it is taken in a second
+        call), since a call costs more than its rows."""
+        guess = [a for a, i in enumerate(parts) if self._near[i]]
+        rows = [(self.coarse_centers[i], self.coarse_radii[i], pose) for i, pose in zip(parts, poses)]
+        rows += [(self.cover_centers[parts[a]], self.cover_radii[parts[a]], poses[a]) for a in guess]
+        both = self._cover_bounds(("both", tuple(parts), tuple(guess)), rows, obstacles)
+        coarse, guessed = both[:len(parts)], both[len(parts):]
         near = np.nonzero(coarse.min(axis=1) <= FINE_RANGE)[0]      # one call, not one per part
+        self._near[parts] = False
         if near.size:
-            fine = self._cover_bounds([parts[a] for a in near], poses, obstacles,
-                                      self.cover_centers, self.cover_radii)
-            coarse[near] = np.maximum(coarse[near], fine)
+            self._near[[parts[a] for a in near]] = True
+            at = {a: r for r, a in enumerate(guess)}
+            missing = [a for a in near if a not in at]
+            if missing:
+                more = self._cover_bounds(("fine", tuple(parts[a] for a in missing)),
+                                          [(self.cover_centers[parts[a]], self.cover_radii[parts[a]], poses[a])
+                                           for a in missing], obstacles)
+                fine = np.concatenate([guessed, more])
+                at.update((a, len(guess) + r) for r, a in enumerate(missing))
+            else:
+                fine = guessed
+            coarse[near] = np.maximum(coarse[near], fine[[at[a] for a in near]])
         return coarse
 
-    def _cover_bounds(self, parts: list[int], poses: Mapping[str, np.ndarray], obstacles: Obstacles,
-                      cover_centers: list[np.ndarray], cover_radii: list[np.ndarray]) -> np.ndarray:
-        key = (id(cover_radii), tuple(parts))
+    def _cover_bounds(self, key: tuple, rows: list[tuple[np.ndarray, np.ndarray, np.ndarray]],
+                      obstacles: Obstacles) -> np.ndarray:
+        """(len(rows), n_obstacles) lower bounds from sphere covers: each row is the
+        (m, 3) centres and (m,) radii of one part's cover (link frame) and its link
+        pose; ``key`` names the layout (which covers of which parts)."""
         layout = self._layouts.get(key)
         if layout is None:      # which rows belong to which part: the same for every step
-            sizes = [len(cover_centers[i]) for i in parts]
+            if len(self._layouts) >= LAYOUTS:
+                self._layouts.clear()
+            sizes = [len(c) for c, _, _ in rows]
             layout = ([0] + list(itertools.accumulate(sizes))[:-1],
-                      np.concatenate([cover_radii[i] for i in parts])[:, None])
+                      np.concatenate([r for _, r, _ in rows])[:, None])
             self._layouts[key] = layout
         starts, radii = layout
-        links = self.part_links
-        centers = np.concatenate([cover_centers[i] @ poses[links[i]][:3, :3].T + poses[links[i]][:3, 3]
-                                  for i in parts])
+        centers = np.concatenate([c @ pose[:3, :3].T + pose[:3, 3] for c, _, pose in rows])
         d = obstacles.distances(centers)
         d -= radii
         return np.minimum.reduceat(d, starts, axis=0)
 
+    # ---- running sweeps ---------------------------------------------------------------
+
+    def _request(self, parts: list[int], poses: Mapping[str, np.ndarray], obstacles: Obstacles) -> BoundRequest:
+        return BoundRequest(parts, [poses[self.part_links[i]] for i in parts], obstacles)
+
+    def run(self, sweep: Bounded):
+        """What ``sweep`` returns, its bound requests answered one by one."""
+        return self.run_together([sweep])[0]
+
+    def run_together(self, sweeps: list[Bounded]) -> list:
+        """What each of the independent ``sweeps`` returns.  They run in lockstep: in
+        each round the requests of all sweeps still running are answered together, one
+        bound computation for the requests that share their obstacles."""
+        results: list = [None] * len(sweeps)
+        waiting: dict[int, BoundRequest] = {}
+        for k, sweep in enumerate(sweeps):
+            try:
+                waiting[k] = next(sweep)
+            except StopIteration as stop:
+                results[k] = stop.value
+        while waiting:
+            answers = self._answer(list(waiting.values()))
+            for k, bound in zip(list(waiting), answers):
+                try:
+                    waiting[k] = sweeps[k].send(bound)
+                except StopIteration as stop:
+                    del waiting[k]
+                    results[k] = stop.value
+        return results
+
+    def _answer(self, requests: list[BoundRequest]) -> list[np.ndarray]:
+        """The bounds of each request; one ``_bounds`` call per obstacle set."""
+        t0 = time.perf_counter()
+        out: list[np.ndarray | None] = [None] * len(requests)
+        by_obstacles: dict[int, list[int]] = {}
+        for r, request in enumerate(requests):
+            by_obstacles.setdefault(id(request.obstacles), []).append(r)
+        for rows in by_obstacles.values():
+            if len(rows) == 1:
+                request = requests[rows[0]]
+                out[rows[0]] = self._bounds(request.parts, request.poses, request.obstacles)
+                continue
+            parts = [i for r in rows for i in requests[r].parts]
+            poses = [pose for r in rows for pose in requests[r].poses]
+            bound = self._bounds(parts, poses, requests[rows[0]].obstacles)
+            start = 0
+            for r in rows:
+                n = len(requests[r].parts)
+                out[r] = bound[start:start + n]
+                start += n
+        self.timings["collision"] += time.perf_counter() - t0
+        return out
+
     def _probe(self, parts: list[int], poses: Mapping[str, np.ndarray], obstacles: Obstacles,
-               exclude: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, frozenset[str]]:
+               exclude: np.ndarray | None = None) -> Bounded:
         """For each part: its clearance to the obstacles (m; a lower bound, exact
         where FCL was asked), its safe unproven step (m) and, as a set, the links of
         the parts that touch (distance 0).  FCL is asked only where the lower bound
-        is not positive."""
+        is not positive.  A generator (``Bounded``)."""
+        bound = yield self._request(parts, poses, obstacles)
         t0 = time.perf_counter()
-        bound = self.lower_bounds(parts, poses, obstacles)
         if exclude is not None:
             bound = np.where(exclude, np.inf, bound)
         if self.settings.sweep_step is not None:
