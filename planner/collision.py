@@ -226,8 +226,13 @@ def winding_number(vertices: np.ndarray, faces: np.ndarray, point: np.ndarray) -
 
 def distance(a: CollisionObject, b: CollisionObject) -> float:
     """Separation of a and b in metres, >= 0; 0.0 whenever they touch or
-    overlap (never negative, for every pair type)."""
-    return nearest_points(a, b).distance
+    overlap (never negative, for every pair type): ``nearest_points``' distance,
+    without asking FCL for the points."""
+    if (a.geometry.is_mesh or b.geometry.is_mesh) and collide(a, b):
+        return 0.0
+    first, second = (b, a) if _is_shape_mesh(a, b) else (a, b)
+    d = float(fcl.distance(first._fcl, second._fcl, fcl.DistanceRequest(), fcl.DistanceResult()))
+    return d if d > 0.0 else 0.0
 
 
 def nearest_points(a: CollisionObject, b: CollisionObject) -> NearestPoints:

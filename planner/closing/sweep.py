@@ -43,14 +43,26 @@ LAYOUTS = 4096             # cached row layouts of cover bounds, at most (then s
 class BoundRequest:
     """What a sweep asks for: lower bounds (``Sweep.lower_bounds``) of ``parts`` (part
     indices) at their link ``poses`` ((4, 4) each, object frame, one per part) to the
-    ``obstacles``."""
+    ``obstacles``, infinite where ``exclude`` (n_parts, n_obstacles) is True."""
 
     parts: list[int]
     poses: list[np.ndarray]
     obstacles: Obstacles
+    exclude: np.ndarray | None = None
 
 
-Bounded = Generator[BoundRequest, np.ndarray, object]    # yields requests, is sent the bounds
+@dataclass(frozen=True, eq=False)
+class Bounds:
+    """The answer to a ``BoundRequest``: ``bound`` (n_parts, n_obstacles) m; per part
+    its ``gap`` (n,), the least positive bound (inf when none), and its safe unproven
+    ``step`` (n,) m (``Sweep._steps``)."""
+
+    bound: np.ndarray
+    gap: np.ndarray
+    step: np.ndarray
+
+
+Bounded = Generator[BoundRequest, Bounds, object]    # yields requests, is sent the bounds
 
 
 class Sweep:
@@ -158,10 +170,8 @@ class Sweep:
         lower bound exceeds the best distance found."""
         if not parts:
             return np.zeros(0)
-        bound = yield self._request(parts, poses, obstacles)
+        bound = (yield self._request(parts, poses, obstacles, exclude)).bound
         t0 = time.perf_counter()
-        if exclude is not None:
-            bound = np.where(exclude, np.inf, bound)
         out = np.full(len(parts), np.inf)
         for a, i in enumerate(parts):
             obj = self.make_object(self.parts[i], poses[self.part_links[i]] @ self.parts[i].origin)
@@ -179,7 +189,7 @@ class Sweep:
         a zero distance is confirmed by a collision test, and when that says apart
         the clearance counts as 0 (touching, not colliding)."""
         self.counts["queries"] += 1
-        d = col.nearest_points(a, b).distance
+        d = col.distance(a, b)
         if d > 0.0:
             return d
         self.counts["queries"] += 1
@@ -241,8 +251,9 @@ class Sweep:
 
     # ---- running sweeps ---------------------------------------------------------------
 
-    def _request(self, parts: list[int], poses: Mapping[str, np.ndarray], obstacles: Obstacles) -> BoundRequest:
-        return BoundRequest(parts, [poses[self.part_links[i]] for i in parts], obstacles)
+    def _request(self, parts: list[int], poses: Mapping[str, np.ndarray], obstacles: Obstacles,
+                 exclude: np.ndarray | None = None) -> BoundRequest:
+        return BoundRequest(parts, [poses[self.part_links[i]] for i in parts], obstacles, exclude)
 
     def run(self, sweep: Bounded):
         """What ``sweep`` returns, its bound requests answered one by one."""
@@ -269,28 +280,43 @@ class Sweep:
                     results[k] = stop.value
         return results
 
-    def _answer(self, requests: list[BoundRequest]) -> list[np.ndarray]:
-        """The bounds of each request; one ``_bounds`` call per obstacle set."""
+    def _answer(self, requests: list[BoundRequest]) -> list[Bounds]:
+        """The bounds of each request: one ``_bounds`` call, and one pass for the
+        gaps and steps, per obstacle set (row by row the same as one per request)."""
         t0 = time.perf_counter()
-        out: list[np.ndarray | None] = [None] * len(requests)
+        out: list[Bounds | None] = [None] * len(requests)
         by_obstacles: dict[int, list[int]] = {}
         for r, request in enumerate(requests):
             by_obstacles.setdefault(id(request.obstacles), []).append(r)
         for rows in by_obstacles.values():
-            if len(rows) == 1:
-                request = requests[rows[0]]
-                out[rows[0]] = self._bounds(request.parts, request.poses, request.obstacles)
-                continue
+            obstacles = requests[rows[0]].obstacles
             parts = [i for r in rows for i in requests[r].parts]
             poses = [pose for r in rows for pose in requests[r].poses]
-            bound = self._bounds(parts, poses, requests[rows[0]].obstacles)
+            bound = self._bounds(parts, poses, obstacles)
+            if any(requests[r].exclude is not None for r in rows):
+                exclude = [requests[r].exclude for r in rows]
+                bound = np.where(np.concatenate([e if e is not None else np.zeros((len(requests[r].parts),
+                                                                                   len(obstacles)), dtype=bool)
+                                                 for r, e in zip(rows, exclude)]), np.inf, bound)
+            gap = np.where(bound <= 0.0, np.inf, bound).min(axis=1)
+            step = self._steps(parts, bound, obstacles)
             start = 0
             for r in rows:
-                n = len(requests[r].parts)
-                out[r] = bound[start:start + n]
-                start += n
+                end = start + len(requests[r].parts)
+                out[r] = Bounds(bound[start:end], gap[start:end], step[start:end])
+                start = end
         self.timings["collision"] += time.perf_counter() - t0
         return out
+
+    def _steps(self, parts: list[int], bound: np.ndarray, obstacles: Obstacles) -> np.ndarray:
+        """(n,) the longest unproven step (m) of each part: less than the part plus the
+        thinnest obstacle within reach, so that nothing tunnels (or the settings' step)."""
+        if self.settings.sweep_step is not None:
+            return np.full(len(parts), self.step)
+        close = np.where(bound < MAX_STEP, obstacles.thickness, np.inf).min(axis=1)
+        close += self.thickness[parts]
+        close *= TUNNEL_FRACTION    # np.clip's dispatch costs more than these two
+        return np.minimum(np.maximum(close, 4 * self.settings.tolerance), MAX_STEP)
 
     def _probe(self, parts: list[int], poses: Mapping[str, np.ndarray], obstacles: Obstacles,
                exclude: np.ndarray | None = None) -> Bounded:
@@ -298,19 +324,10 @@ class Sweep:
         where FCL was asked), its safe unproven step (m) and, as a set, the links of
         the parts that touch (distance 0).  FCL is asked only where the lower bound
         is not positive.  A generator (``Bounded``)."""
-        bound = yield self._request(parts, poses, obstacles)
+        answer = yield self._request(parts, poses, obstacles, exclude)
         t0 = time.perf_counter()
-        if exclude is not None:
-            bound = np.where(exclude, np.inf, bound)
-        if self.settings.sweep_step is not None:
-            steps = np.full(len(parts), self.step)
-        else:   # less than the part plus the thinnest obstacle within reach: nothing tunnels
-            close = np.where(bound < MAX_STEP, obstacles.thickness, np.inf).min(axis=1)
-            close += self.thickness[parts]
-            close *= TUNNEL_FRACTION    # np.clip's dispatch costs more than these two
-            steps = np.minimum(np.maximum(close, 4 * self.settings.tolerance), MAX_STEP)
-        near = bound <= 0.0
-        gaps = np.where(near, np.inf, bound).min(axis=1)
+        near = answer.bound <= 0.0
+        gaps, steps = answer.gap, answer.step
         hits = set()
         for a in np.nonzero(near.max(axis=1))[0]:
             i = parts[a]

@@ -353,3 +353,18 @@ def test_pose_is_read_only():
 def test_bad_geometry_raises(build):
     with pytest.raises(ValueError):
         build()
+
+
+@pytest.mark.parametrize("kind_a", ["box", "cylinder", "cone", "sphere", "mesh"])
+@pytest.mark.parametrize("kind_b", ["box", "cylinder", "sphere", "mesh"])
+def test_distance_without_points_is_the_nearest_points_distance(kind_a, kind_b):
+    """``distance`` asks FCL for no nearest points (the closing's probes need none);
+    separated or overlapping, it gives exactly ``nearest_points``' distance."""
+    rng = np.random.default_rng(3)
+    for seed in range(25):
+        turn_a, turn_b = (Rotation.random(random_state=s).as_matrix() for s in (seed, 50 + seed))
+        u = rng.normal(size=3)
+        offset = rng.uniform(0.5, 3.5) * u / np.linalg.norm(u)
+        a = col.collision_object(make(kind_a), pose(turn_a))
+        b = col.collision_object(make(kind_b), pose(turn_b, offset))
+        assert col.distance(a, b) == col.nearest_points(a, b).distance

@@ -22,7 +22,7 @@ def one_by_one(self, sweeps):
         try:
             request = next(sweep)
             while True:
-                request = sweep.send(self._bounds(request.parts, request.poses, request.obstacles))
+                request = sweep.send(self._answer([request])[0])
         except StopIteration as stop:
             results.append(stop.value)
     return results
