@@ -34,8 +34,6 @@ MAX_REFINE = 200           # probes at most in one refinement (each at least hal
 # An unproven step moves every point of a part less than this fraction of the part's
 # and the nearby obstacle's thinnest extents together, so it cannot pass through.
 TUNNEL_FRACTION = 0.75
-
-
 LAYOUTS = 4096             # cached row layouts of cover bounds, at most (then started afresh)
 
 
@@ -293,11 +291,11 @@ class Sweep:
             parts = [i for r in rows for i in requests[r].parts]
             poses = [pose for r in rows for pose in requests[r].poses]
             bound = self._bounds(parts, poses, obstacles)
-            if any(requests[r].exclude is not None for r in rows):
-                exclude = [requests[r].exclude for r in rows]
-                bound = np.where(np.concatenate([e if e is not None else np.zeros((len(requests[r].parts),
-                                                                                   len(obstacles)), dtype=bool)
-                                                 for r, e in zip(rows, exclude)]), np.inf, bound)
+            masks = [requests[r].exclude for r in rows]
+            if any(m is not None for m in masks):
+                masks = [m if m is not None else np.zeros((len(requests[r].parts), len(obstacles)), dtype=bool)
+                         for r, m in zip(rows, masks)]
+                bound = np.where(np.concatenate(masks), np.inf, bound)
             gap = np.where(bound <= 0.0, np.inf, bound).min(axis=1)
             step = self._steps(parts, bound, obstacles)
             start = 0
