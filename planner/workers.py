@@ -34,7 +34,9 @@ Outcome = tuple[list, list, dict, int]
 _WAIT = 0.05                # s between liveness checks while waiting for children
 _MINE = 0                   # claimant id of the calling process; children are 1, 2, ...
 CHUNK = 4                   # samples per chunk: small, so progress and cancellation stay prompt
-WARM = ("planner.plan",)    # what a crew's child imports while it waits for its plan
+# What a crew's child imports while it waits for its plan: the planner, and what
+# unpickling the problem's analysis imports (the language core, textX: 0.04 s).
+WARM = ("planner.plan", "gddl_lang.analysis_result")
 
 
 class Crew:
