@@ -39,7 +39,7 @@ from planner.results.result import GraspResult, PlanResult, SampleFailure
 from planner.sampling.samplers import ApproachPose, sample_approaches
 from planner.settings import Settings
 from planner.closing.simulate import Simulation, Simulator
-from planner.workers import CHUNK, Crew, run_chunks
+from planner.workers import CHUNK, Crew, run_chunks, split
 
 Progress = Callable[[int, int], None]
 Cancel = Callable[[], bool]
@@ -123,7 +123,7 @@ def plan(analysis, spec_name: str, samples: int = 100, seed: int = 0, workers: i
                 progress(done, len(jobs))
         _add(totals, runner.totals())
         return result()
-    chunks = [jobs[i:i + CHUNK] for i in range(0, len(jobs), CHUNK)]
+    chunks = split(jobs)
     runner = _Runner(problem, settings, edges)       # this process is one of the workers
     outcomes = run_chunks(partial(_Runner, problem, settings, edges), _run_with, chunks, workers, context,
                           lambda c: _run_with(runner, c), crew)

@@ -34,6 +34,7 @@ Outcome = tuple[list, list, dict, int]
 _WAIT = 0.05                # s between liveness checks while waiting for children
 _MINE = 0                   # claimant id of the calling process; children are 1, 2, ...
 CHUNK = 4                   # samples per chunk: small, so progress and cancellation stay prompt
+TAIL = 2 * CHUNK            # the last samples go one per chunk, so that the processes end together
 # What a crew's child imports while it waits for its plan: the planner, and what
 # unpickling the problem's analysis imports (the language core, textX: 0.04 s).
 WARM = ("planner.plan", "gddl_lang.analysis_result")
@@ -101,11 +102,20 @@ class Crew:
         self.close()
 
 
+def split(jobs: Sequence) -> list[Chunk]:
+    """A plan's ``jobs`` in chunks of ``CHUNK``; in a plan of at least ``2 * TAIL``
+    jobs the last ``TAIL`` go one per chunk, so that a process that takes the last
+    chunk waits at most about one sample for the others."""
+    head = len(jobs) - TAIL if len(jobs) >= 2 * TAIL else len(jobs)
+    return ([jobs[i:min(i + CHUNK, head)] for i in range(0, head, CHUNK)]
+            + [jobs[i:i + 1] for i in range(head, len(jobs))])
+
+
 def early_crew(workers: int, samples: int, start_method: str | None = None) -> Crew | None:
     """A ``Crew`` for a plan of ``samples`` on ``workers`` processes, started now, when
     its children have a start-up to hide (not forked) and the plan will use them."""
-    chunks = -(-samples // CHUNK)
-    if workers <= 1 or chunks <= 1 or multiprocessing.get_context(start_method).get_start_method() == "fork":
+    chunks = len(split(range(samples)))
+    if workers <= 1 or samples <= CHUNK or multiprocessing.get_context(start_method).get_start_method() == "fork":
         return None
     return Crew(min(workers - 1, chunks - 1), start_method, capacity=chunks)
 

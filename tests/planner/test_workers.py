@@ -21,7 +21,7 @@ from planner.problem.model import Problem
 from planner.problem.build import build_problem
 from planner.results.result import to_json
 from planner.settings import Settings
-from planner.workers import CHUNK, early_crew
+from planner.workers import CHUNK, TAIL, early_crew, split
 
 from .workspace import EXAMPLES, SPRAY_SPEC, analysis_of, problem_of
 
@@ -136,6 +136,17 @@ def test_a_crew_started_ahead_imports_the_planner_then_plans_the_serial_plan():
     assert without_timings(parallel) == without_timings(serial)
     assert 1 in list(crew.claims)[:40 // CHUNK]  # the child planned some chunk
     assert not crew.children[0].is_alive()
+
+
+def test_the_last_samples_of_a_large_plan_go_one_per_chunk():
+    """Chunks keep the samples' order; a large plan ends in single samples (so the
+    processes finish together), a small one keeps whole chunks (no more children)."""
+    for n in (1, CHUNK, 2 * TAIL - 1, 2 * TAIL, 203):
+        chunks = split(list(range(n)))
+        assert [j for chunk in chunks for j in chunk] == list(range(n))
+        assert all(0 < len(chunk) <= CHUNK for chunk in chunks)
+    assert [len(c) for c in split(list(range(200)))] == [CHUNK] * ((200 - TAIL) // CHUNK) + [1] * TAIL
+    assert [len(c) for c in split(list(range(2 * TAIL - 1)))] == [CHUNK] * (2 * TAIL // CHUNK - 1) + [CHUNK - 1]
 
 
 def test_a_crew_is_started_ahead_only_when_it_saves_a_start_up():
