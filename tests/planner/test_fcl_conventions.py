@@ -270,14 +270,8 @@ def test_raw_overlap_distance(kind_a, kind_b, raw):
 def test_raw_sphere_mesh_overlap_distance_is_near_zero_of_either_sign(kind_a, kind_b):
     # Not -1 like other primitive pairs, and sometimes slightly positive, so
     # the sign cannot tell overlap: the wrapper calls collide first.
-    rng = np.random.default_rng(0)
     values = []
-    for seed in range(60):
-        turn_a, turn_b = (Rotation.random(random_state=s).as_matrix() for s in (seed, 99 + seed))
-        u = rng.normal(size=3)
-        offset = rng.uniform(0.3, 1.9) * u / np.linalg.norm(u)
-        a = col.collision_object(make(kind_a), pose(turn_a))
-        b = col.collision_object(make(kind_b), pose(turn_b, offset))
+    for a, b in random_pairs(kind_a, kind_b, 60, seed=0, turns=99, reach=(0.3, 1.9)):
         assert col.collide(a, b)
         values.append(col._fcl_nearest_points(a, b)[0])
     values = np.array(values)
@@ -360,11 +354,17 @@ def test_bad_geometry_raises(build):
 def test_distance_without_points_is_the_nearest_points_distance(kind_a, kind_b):
     """``distance`` asks FCL for no nearest points (the closing's probes need none);
     separated or overlapping, it gives exactly ``nearest_points``' distance."""
-    rng = np.random.default_rng(3)
-    for seed in range(25):
-        turn_a, turn_b = (Rotation.random(random_state=s).as_matrix() for s in (seed, 50 + seed))
-        u = rng.normal(size=3)
-        offset = rng.uniform(0.5, 3.5) * u / np.linalg.norm(u)
-        a = col.collision_object(make(kind_a), pose(turn_a))
-        b = col.collision_object(make(kind_b), pose(turn_b, offset))
+    for a, b in random_pairs(kind_a, kind_b, 25, seed=3, turns=50, reach=(0.5, 3.5)):
         assert col.distance(a, b) == col.nearest_points(a, b).distance
+
+
+def random_pairs(kind_a: str, kind_b: str, count: int, seed: int, turns: int, reach: tuple[float, float]):
+    """``count`` pairs of objects of the two kinds, randomly turned, the second's centre
+    in a random direction at a distance drawn from ``reach``."""
+    rng = np.random.default_rng(seed)
+    for k in range(count):
+        turn_a, turn_b = (Rotation.random(random_state=s).as_matrix() for s in (k, turns + k))
+        u = rng.normal(size=3)
+        offset = rng.uniform(*reach) * u / np.linalg.norm(u)
+        yield (col.collision_object(make(kind_a), pose(turn_a)),
+               col.collision_object(make(kind_b), pose(turn_b, offset)))
