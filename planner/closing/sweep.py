@@ -11,7 +11,9 @@ lockstep and answers each round's requests with one bound computation, which cos
 about what one request costs: numpy's per-call overhead, not the arithmetic, is most
 of a bound's price on these small arrays.  Each row of a bound is computed by the
 same operations whatever else is in the call, so the results are those of one call
-per request, to the last bit.
+per request, to the last bit (the one exception: a matrix product of a single row
+takes another BLAS path and may differ in its last bit; the examples' plans are
+identical).
 
 Units: metres; the motion parameter t is dimensionless in [0, 1].
 """
