@@ -316,8 +316,9 @@ def _positive(values, count: int, name: str) -> tuple[float, ...]:
 def rigid_pose(pose: np.ndarray) -> np.ndarray:
     """``pose`` as a read-only (4, 4) array; ValueError unless it is finite and rigid."""
     # Called for every checked pose (each FCL object but the hand's, whose poses come from
-    # forward kinematics of a checked wrist): the checks run on Python floats, which for a 4x4 matrix is several times cheaper than numpy's
-    # per-call overhead (np.allclose alone cost more than the FCL query).
+    # forward kinematics of a checked wrist): the checks run on Python floats, which for
+    # a 4x4 matrix is several times cheaper than numpy's per-call overhead (np.allclose
+    # alone cost more than the FCL query).
     t = np.asarray(pose, dtype=float)
     if t.shape != (4, 4):
         raise ValueError(f"pose must be a finite (4, 4) matrix, got shape {t.shape}")

@@ -209,10 +209,13 @@ class Sweep:
         rows (a guess: a part that turns out near without it is taken in a second
         call), since a call costs more than its rows."""
         guess = [a for a, i in enumerate(parts) if self._near[i]]
+
+        def fine(chosen: list[int]) -> list:
+            return [(self.cover_centers[parts[a]], self.cover_radii[parts[a]], poses[a]) for a in chosen]
+
         rows = [(self.coarse_centers[i], self.coarse_radii[i], pose) for i, pose in zip(parts, poses)]
-        rows += [(self.cover_centers[parts[a]], self.cover_radii[parts[a]], poses[a]) for a in guess]
-        both = self._cover_bounds(("both", tuple(parts), tuple(guess)), rows, obstacles)
-        coarse, guessed = both[:len(parts)], both[len(parts):]
+        both = self._cover_bounds(("both", tuple(parts), tuple(guess)), rows + fine(guess), obstacles)
+        coarse, fines = both[:len(parts)], both[len(parts):]     # fine rows: ``at`` maps part -> row
         near = np.nonzero(coarse.min(axis=1) <= FINE_RANGE)[0]      # one call, not one per part
         self._near[parts] = False
         if near.size:
@@ -220,14 +223,10 @@ class Sweep:
             at = {a: r for r, a in enumerate(guess)}
             missing = [a for a in near if a not in at]
             if missing:
-                more = self._cover_bounds(("fine", tuple(parts[a] for a in missing)),
-                                          [(self.cover_centers[parts[a]], self.cover_radii[parts[a]], poses[a])
-                                           for a in missing], obstacles)
-                fine = np.concatenate([guessed, more])
+                more = self._cover_bounds(("fine", tuple(parts[a] for a in missing)), fine(missing), obstacles)
+                fines = np.concatenate([fines, more])
                 at.update((a, len(guess) + r) for r, a in enumerate(missing))
-            else:
-                fine = guessed
-            coarse[near] = np.maximum(coarse[near], fine[[at[a] for a in near]])
+            coarse[near] = np.maximum(coarse[near], fines[[at[a] for a in near]])
         return coarse
 
     def _cover_bounds(self, key: tuple, rows: list[tuple[np.ndarray, np.ndarray, np.ndarray]],

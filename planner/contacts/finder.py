@@ -173,7 +173,8 @@ class ContactFinder:
         surface = cg.primitive_surface(part.kind, part.dimensions, placed.pose, np.vstack([samples, others]))
         m, f = len(samples), len(first)
         points = np.vstack([others[:f], surface.points[:m], others[f:]])
-        normals = np.vstack([surface.inward_normals[m:m + f], surface.inward_normals[:m], surface.inward_normals[m + f:]])
+        inward = surface.inward_normals
+        normals = np.vstack([inward[m:m + f], inward[:m], inward[m + f:]])
         if not first and len(points):  # touching at 0: the closest candidate first
             d = np.abs(self._hand_query(i, link_pose, points).signed_distances)
             order = np.r_[int(np.argmin(d)), np.delete(np.arange(len(d)), int(np.argmin(d)))]
