@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import lru_cache
 from typing import Iterable, Mapping
 
 import numpy as np
@@ -46,7 +47,8 @@ class Joint:
     multiplier: float = 1.0
     offset: float = 0.0
     # Origin rotation times the axis' cross-product matrix and its square
-    # (Rodrigues' formula: R(q) = R0 (I + sin q K + (1 - cos q) K^2)).
+    # (Rodrigues' formula: R(q) = R0 (I + sin q K + (1 - cos q) K^2)), as (4, 4) with
+    # zeros outside the rotation block, so that ``local`` is one expression.
     _k: np.ndarray = field(default=None, repr=False)
     _k2: np.ndarray = field(default=None, repr=False)
 
@@ -57,10 +59,9 @@ class Joint:
     def local(self, value: float) -> np.ndarray:
         """(4, 4) child link frame in the parent link frame at joint ``value``."""
         if self.kind in ("revolute", "continuous"):
-            s, c = math.sin(value), math.cos(value)
-            t = self.origin.copy()
-            t[:3, :3] += s * self._k + (1.0 - c) * self._k2
-            return t
+            # the same sums as adding into the rotation block (x + 0 = x elsewhere), at
+            # a third of the cost: forward kinematics runs about 130 times per sample
+            return self.origin + (math.sin(value) * self._k + (1.0 - math.cos(value)) * self._k2)
         if self.kind == "prismatic":
             t = self.origin.copy()
             t[:3, 3] += self.origin[:3, :3] @ (self.axis * value)
@@ -121,8 +122,10 @@ def _joint(j) -> Joint:
     axis = axis / np.linalg.norm(axis)
     k = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]], [-axis[1], axis[0], 0.0]])
     origin = np.asarray(j.origin, dtype=float)
+    k4, k24 = np.zeros((4, 4)), np.zeros((4, 4))
+    k4[:3, :3], k24[:3, :3] = origin[:3, :3] @ k, origin[:3, :3] @ k @ k
     return Joint(j.name, j.joint_type, j.parent, j.child, origin, axis, j.lower, j.upper,
-                 j.mimic, j.multiplier, j.offset, origin[:3, :3] @ k, origin[:3, :3] @ k @ k)
+                 j.mimic, j.multiplier, j.offset, k4, k24)
 
 
 def clip_to_limits(tree: KinematicTree, values: Mapping[str, float]) -> dict[str, float]:
@@ -194,13 +197,21 @@ def update_poses(tree: KinematicTree, poses: Mapping[str, np.ndarray],
     recomputes the child links of those joints and everything below them, in
     topological order.  Cheaper than ``link_poses`` when few joints move."""
     out = dict(poses)
-    moving = set(joints)
-    dirty: set[str] = set()
+    for j in _moved_joints(tree, frozenset(joints)):
+        out[j.child] = out[j.parent] @ j.local(values.get(j.name, 0.0))
+    return out
+
+
+@lru_cache(maxsize=256)
+def _moved_joints(tree: KinematicTree, moving: frozenset[str]) -> tuple[Joint, ...]:
+    """The joints in ``moving`` and every joint below them, in topological order (the
+    closing asks for the same few sets thousands of times; trees compare by identity)."""
+    out, dirty = [], set()
     for j in tree.joints:
         if j.name in moving or j.parent in dirty:
-            out[j.child] = out[j.parent] @ j.local(values.get(j.name, 0.0))
+            out.append(j)
             dirty.add(j.child)
-    return out
+    return tuple(out)
 
 
 def subtree_links(tree: KinematicTree, joint: str) -> tuple[str, ...]:
