@@ -143,3 +143,33 @@ def test_update_poses_matches_full_forward_kinematics(sdh):
     full = link_poses(sdh, {**start, **q}, base)
     for link in full:
         assert moved[link] == pytest.approx(full[link], abs=1e-12), link
+
+
+def test_a_revolute_joint_turns_its_child_about_its_axis(sdh):
+    """``Joint.local`` against Rodrigues' rotation built here from the axis alone: the
+    child frame is the origin followed by the rotation, and the translation stays."""
+    rng = np.random.default_rng(5)
+    for joint in (j for j in sdh.joints if j.kind == "revolute"):
+        x, y, z = joint.axis
+        k = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+        for q in rng.uniform(-math.pi, math.pi, 5):
+            turn = np.eye(4)
+            turn[:3, :3] = np.eye(3) + math.sin(q) * k + (1.0 - math.cos(q)) * (k @ k)
+            assert joint.local(q) == pytest.approx(joint.origin @ turn, abs=1e-14), (joint.name, q)
+            assert joint.local(q)[3].tolist() == [0.0, 0.0, 0.0, 1.0]
+
+
+def test_update_poses_follows_each_moving_set(sdh):
+    """The joints below a moving set are cached per set: two sets asked in turn each
+    move their own links and only those."""
+    start = {d: 0.0 for d in sdh.dofs}
+    poses = link_poses(sdh, start)
+    for names in (("sdh_thumb_2_joint",), ("sdh_finger_12_joint", "sdh_finger_22_joint"),
+                  ("sdh_thumb_2_joint",)):
+        q = {**start, **{n: 0.7 for n in names}}
+        moved = update_poses(sdh, poses, names, joint_values(sdh, q))
+        full = link_poses(sdh, q)
+        below = {link for n in names for link in subtree_links(sdh, n)}
+        for link in full:
+            assert np.array_equal(moved[link], full[link]), (names, link)
+            assert np.array_equal(moved[link], poses[link]) == (link not in below), (names, link)
