@@ -287,17 +287,15 @@ class Simulator(Sweep):
     def _approach(self, approach: ApproachPose, to_wrist: np.ndarray,
                   open_local: Mapping[str, np.ndarray]) -> tuple[float, str | None]:
         """Travel s (m, relative to the placement) where the approach stops."""
-        direction = approach.direction.copy()
+        shift = np.zeros((4, 4))          # the translation by s = 1 along the path
+        shift[:3, 3] = approach.direction
         base = approach.at(0.0) @ to_wrist
         rest = {link: base @ pose for link, pose in open_local.items()}
 
         def poses_at(s: float) -> dict[str, np.ndarray]:
-            out = {}
-            for link, pose in rest.items():
-                t = pose.copy()
-                t[:3, 3] += s * direction
-                out[link] = t
-            return out
+            # adds s * direction to each translation, and zeros elsewhere
+            step = s * shift
+            return {link: pose + step for link, pose in rest.items()}
 
         parts = list(range(len(self.parts)))
         bounds = np.ones(len(parts))
