@@ -18,7 +18,9 @@ Built with MuJoCo's ``MjSpec`` from the same URDF files the planner analysed
   it pushes with its full effort once the joint lags its target by 0.01 rad or 1 mm: a
   finger blocked by the object squeezes with its rated effort) and critical damping.
   Mimic joints become joint equality constraints (MuJoCo's URDF importer does this).
-  Every hand joint gets at least ``HAND_DAMPING`` for a stable close.
+  Every hand joint gets at least ``HAND_DAMPING`` for a stable close, and each servo's
+  joint (and its mimics) at least the armature (rotor inertia) ``kp * TIMESTEP^2`` at
+  which the step still resolves the servo's ringing (``_armature``).
 * **Contacts**: only hand-object pairs collide (``contype``/``conaffinity``).  The
   object's geoms carry the contact parameters (``priority`` 1, so MuJoCo uses them for
   each hand-object pair): sliding friction = the GDDL ``Friction`` of the pair for that
@@ -163,16 +165,19 @@ def build_model(object_robot: m.UrdfRobot, hand_robot: m.UrdfRobot, wrist_pose: 
     data = np.array(weld.data, dtype=float)
     data[:11] = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
     weld.data = data
-    hand_names = {j.name for j in scene.joints}
+    hand_joints = {j.name: j for j in scene.joints}
+    gains = {}
     for j in hand_robot.joints:
-        if not j.movable or j.mimic or f"hand/{j.name}" not in hand_names:
+        if not j.movable or j.mimic or f"hand/{j.name}" not in hand_joints:
             continue
         effort = efforts.get(j.name, DEFAULT_EFFORT)
+        gains[j.name] = effort / SATURATION_ERROR[j.joint_type]
         act = scene.add_actuator(name=f"act/{j.name}", target=f"hand/{j.name}",
                                  trntype=mujoco.mjtTrn.mjTRN_JOINT)
-        act.set_to_position(kp=effort / SATURATION_ERROR[j.joint_type])
+        act.set_to_position(kp=gains[j.name])
         act.forcelimited = True
         act.forcerange = [-effort, effort]
+    _armature(hand_robot, hand_joints, gains)
     for eq in scene.equalities:      # the arm, and the hand's couplings (mimic joints), as stiff as the contacts
         eq.solref = list(CONTACT_SOLREF)
         eq.solimp = list(CONTACT_SOLIMP)
@@ -212,6 +217,23 @@ def _hand_efforts(hand: mujoco.MjSpec) -> dict[str, float]:
             joint.actfrclimited = mujoco.mjtLimited.mjLIMITED_FALSE
         efforts[joint.name] = effort
     return efforts
+
+
+def _armature(hand_robot: m.UrdfRobot, joints: dict[str, mujoco.MjsJoint], gains: dict[str, float]) -> None:
+    """Each servo's joint, and each joint that mimics it, gets at least the armature (rotor
+    inertia, kg m^2 or kg) ``kp * TIMESTEP^2``: a servo of stiffness kp
+    on a joint of inertia I rings at omega = sqrt(kp / I), and the step resolves it only
+    while omega * TIMESTEP <= 1.  A finger link of 10 g (the Allegro's) under a servo
+    pushing 15 N.m at 0.01 rad has omega * TIMESTEP near 40: its contact forces then
+    chatter and the object works loose (docs/planner.md §7.1).  A URDF has no armature;
+    a geared motor's is its rotor inertia times the gear ratio squared."""
+    for j in hand_robot.joints:
+        master = j.mimic or j.name
+        joint = joints.get(f"hand/{j.name}")
+        if joint is None or master not in gains:
+            continue
+        floor = gains[master] * TIMESTEP ** 2 * (j.multiplier ** 2 if j.mimic else 1.0)
+        joint.armature = max(float(joint.armature), floor)
 
 
 def _drop_unused(scene: mujoco.MjSpec) -> None:

@@ -10,17 +10,18 @@ simulation primitives the protocols (``planner.physics.protocol``) are made of.
    on contact) over ``CLOSE_TIME``, then holds until every joint is there and at rest (at
    most another ``CLOSE_TIME``).  The planner closed on a fixed object; so does the
    replay, so a digit that arrives first cannot push the object away before the others
-   touch.  The hand's couplings (mimic equalities) are off meanwhile and each mimic joint
-   moves to its own planned value: the planner lets each jaw of a coupled gripper stop on
-   its own, as if the object slid to the centre (docs/planner.md §1.4).  (A gripper with
-   sliding jaws comes here centred, ``planner.closing.centring``: its jaws at one value,
-   the wrist moved so that they stand where planned, so the object need not slide.)
+   touch.  A coupling (mimic equality) that the planned values satisfy stays on: a
+   gripper with sliding jaws comes here centred (``planner.closing.centring``: its jaws
+   at one value, the wrist moved so that they stand where planned), and closes and
+   squeezes coupled, as it does.  A coupling the planned values break (digits that the
+   planner let stop on their own, as if the object slid, docs/planner.md §1.4) is off
+   meanwhile, and each of its mimic joints moves to its own planned value.
 2. **Squeeze.** Still held, the targets ramp on to ``SQUEEZE`` past the planned value, in
    each joint's closing direction (clipped to its limits; a coupled master from the
    furthest closed of its jaws), over ``SQUEEZE_TIME``: a position-controlled hand
    commanded one saturation lag past contact, each blocked digit pushing with up to its
    effort limit.
-3. **Release.** The object is let go at rest and the couplings come back; the scene
+3. **Release.** The object is let go at rest and the couplings that were off come back; the scene
    settles for ``SETTLE_TIME`` with the object's motion damped (time constant
    ``SETTLE_DAMPING``, as the support it was taken from would), then ``FREE_TIME``
    undamped, nothing but the hand acting on the object.
@@ -64,6 +65,7 @@ PUSH_FRACTION = 0.10         # of the joint's range towards the required limit (
 PUSH_UNLIMITED = 0.05        # rad or m, for a joint without limits
 GRAVITY = 9.81               # m/s^2
 CHECK_EVERY = 5              # steps (5 ms) between two measurements of the object's pose
+COUPLED = 1e-6               # rad or m: planned values this close satisfy a coupling
 REST_SPEED = 0.01            # rad/s or m/s: a joint slower than this has arrived
 RECORD_EVERY = 4 # measurements between two calls of the recorder (20 ms)
 GRAVITY_DIRECTIONS = (("+x", (1, 0, 0)), ("-x", (-1, 0, 0)), ("+y", (0, 1, 0)),
@@ -103,10 +105,11 @@ def grasp_start(gm: GraspModel, open_q: dict[str, float], planned: dict[str, flo
     ``centred``: the targets once a coupled gripper's jaws have come together (default
     ``squeeze``).
 
-    While the object is held, the hand's couplings (mimic equalities) are off and each
-    mimic joint is moved to its own planned value: the planner lets each jaw of a coupled
-    gripper stop on its own (docs/planner.md §1.4), as if the object slid to the centre;
-    the coupling comes back with the release, and the object then does slide there."""
+    While the object is held, each coupling (mimic equality) that ``planned`` breaks is
+    off and its mimic joint is moved to its own planned value (the planner lets coupled
+    digits stop on their own, docs/planner.md §1.4, as if the object slid); it comes back
+    with the release, and the object then does slide.  A coupling ``planned`` satisfies
+    (a centred gripper's) stays on, so that both jaws squeeze."""
     model = gm.model
     data = mujoco.MjData(model)
     for joint, value in object_q.items():
@@ -116,7 +119,8 @@ def grasp_start(gm: GraspModel, open_q: dict[str, float], planned: dict[str, flo
         if joint in gm.hand_joints:
             data.qpos[gm.hand_joints[joint]] = value
     hold_wrist(gm, data)
-    data.eq_active[list(gm.couplings)] = 0
+    off = [eq for eq in gm.couplings if not _satisfied(gm, eq, planned)]
+    data.eq_active[off] = 0
     mujoco.mj_forward(model, data)
     acts = list(gm.actuators.items())
     ids = np.array([act for _, act in acts], dtype=int)
@@ -124,8 +128,9 @@ def grasp_start(gm: GraspModel, open_q: dict[str, float], planned: dict[str, flo
     q1 = np.array([planned.get(joint, q) for (joint, _), q in zip(acts, q0)])
     q2 = np.array([squeeze.get(joint, q) for (joint, _), q in zip(acts, q1)])
     q3 = q2 if centred is None else np.array([centred.get(joint, q) for (joint, _), q in zip(acts, q2)])
+    coupled = {gm.model.jnt_qposadr[gm.model.eq_obj1id[eq]] for eq in gm.couplings if eq not in off}
     followers = [(gm.hand_joints[j], open_q.get(j, 0.0), planned.get(j, open_q.get(j, 0.0)))
-                 for j in gm.hand_joints if j not in gm.actuators]
+                 for j in gm.hand_joints if j not in gm.actuators and gm.hand_joints[j] not in coupled]
     held_at = data.qpos[gm.free_qpos:gm.free_qpos + 7].copy()
     _ramp(gm, data, ids, q0, q1, CLOSE_TIME, record, "close", _holder(gm, held_at, followers, data, CLOSE_TIME))
     hold = _holder(gm, held_at, followers, data, 0.0)
@@ -133,11 +138,12 @@ def grasp_start(gm: GraspModel, open_q: dict[str, float], planned: dict[str, flo
     _ramp(gm, data, ids, q1, q2, SQUEEZE_TIME, record, "squeeze", hold)
     data.qvel[:] = 0.0                 # released at rest
     with _damped(gm, SETTLE_DAMPING):
-        _centre(gm, data, ids, q2, q3, record)
-        data.eq_active[list(gm.couplings)] = 1
+        _centre(gm, data, ids, q2, q3, off, record)
+        data.eq_active[off] = 1
         _ramp(gm, data, ids, q3, q3, SETTLE_TIME, record, "settle")
     _ramp(gm, data, ids, q3, q3, FREE_TIME, record, "settle")
     return data, start_of(gm, data)
+
 
 
 @contextmanager
@@ -158,8 +164,21 @@ def _damped(gm: GraspModel, tau: float):
         model.dof_damping[dof:dof + 6] = saved
 
 
+def _satisfied(gm: GraspModel, eq: int, planned: dict[str, float]) -> bool:
+    """Whether the planned values already satisfy the coupling ``eq`` (``q = c0 + c1
+    q_master``, to ``COUPLED``): a centred gripper's jaws, which then close and squeeze
+    coupled, as the gripper does."""
+    model = gm.model
+    name = lambda joint: mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, int(joint))[5:]   # noqa: E731
+    follower, master = name(model.eq_obj1id[eq]), name(model.eq_obj2id[eq])
+    if follower not in planned or master not in planned:
+        return False
+    c0, c1 = float(model.eq_data[eq][0]), float(model.eq_data[eq][1])
+    return abs(planned[follower] - (c0 + c1 * planned[master])) <= COUPLED
+
+
 def _centre(gm: GraspModel, data: mujoco.MjData, ids: np.ndarray, q0: np.ndarray, q1: np.ndarray,
-            record: Recorder | None) -> None:
+            couplings: list[int], record: Recorder | None) -> None:
     """The object free, over ``CENTRE_TIME`` on a cosine ramp, the servos' targets go from
     ``q0`` to ``q1`` and each coupled (mimic) joint, driven kinematically, from its own
     planned value to the value its coupling gives (``q = c0 + c1 q_master``): a coupled
@@ -167,7 +186,7 @@ def _centre(gm: GraspModel, data: mujoco.MjData, ids: np.ndarray, q0: np.ndarray
     assumed, instead of snapping."""
     model = gm.model
     pairs = []
-    for eq in gm.couplings:
+    for eq in couplings:
         follower, master = int(model.eq_obj1id[eq]), int(model.eq_obj2id[eq])
         c0, c1 = float(model.eq_data[eq][0]), float(model.eq_data[eq][1])
         address = int(model.jnt_qposadr[follower])

@@ -6,6 +6,7 @@ control moves the same grasps 15 cm back along the approach."""
 from __future__ import annotations
 
 import dataclasses
+import math
 from functools import lru_cache
 
 import numpy as np
@@ -17,7 +18,7 @@ from planner.plan import plan
 
 from .physics_corpus import corpus_analysis, corpus_problem
 
-SPECS = {"duck.allegro_lifts_duck": 30, "mug.allegro_lifts_mug": 30, "duck.franka_lifts_duck": 10}
+SPECS = {"duck.allegro_lifts_duck": 30, "mug.allegro_lifts_mug": 30, "duck.franka_lifts_duck": 30}
 TOP = 10           # analytically passing grasps replayed per specification
 
 
@@ -51,10 +52,38 @@ def test_every_replay_runs_and_every_held_grasp_starts_near_its_plan(spec):
             assert physics.start.contacts == 0 or not replay.held(physics.start.distance, physics.start.rotation)
 
 
-def test_the_allegro_holds_at_least_half_of_its_passing_grasps_on_the_duck():
-    _, runs = replayed("duck.allegro_lifts_duck")
+@pytest.mark.parametrize("spec", sorted(SPECS))
+def test_each_real_hand_holds_at_least_half_of_its_passing_grasps(spec):
+    _, runs = replayed(spec)
     held = sum(p.held for _, p in runs)
     assert held * 2 >= len(runs), [(g.rank, p.verdict) for g, p in runs]
+
+
+@pytest.mark.parametrize("spec", sorted(SPECS))
+def test_every_servo_rings_slower_than_the_time_step_resolves(spec):
+    """omega dt <= 1 for each servo (omega = sqrt(kp / M), M the joint's inertia with its
+    armature), the mimic jaws given their master's armature; without the armature the
+    Allegro's 10 g links would ring about 40 times too fast for the step."""
+    from planner.criteria.evaluate import contact_model
+    from planner.physics.model import TIMESTEP, build_model
+    from planner.physics.validate import robots
+    problem, runs = replayed(spec)
+    obj, hand = robots(problem)
+    gm = build_model(obj, hand, runs[0][0].wrist_pose, dict(problem.object.friction), problem.mu,
+                     contact_model(problem), problem.contact_radius, root_link=hand.root)
+    m = gm.model
+    worst_bare = 0.0
+    for act in gm.actuators.values():
+        dof = int(m.jnt_dofadr[m.actuator_trnid[act, 0]])
+        kp = float(m.actuator_gainprm[act, 0])
+        assert math.sqrt(kp / float(m.dof_M0[dof])) * TIMESTEP <= 1.0 + 1e-9
+        bare = float(m.dof_M0[dof] - m.dof_armature[dof])
+        worst_bare = max(worst_bare, math.sqrt(kp / bare) * TIMESTEP)
+    for eq in gm.couplings:
+        follower, master = (int(m.jnt_dofadr[m.eq_obj1id[eq]]), int(m.jnt_dofadr[m.eq_obj2id[eq]]))
+        assert m.dof_armature[follower] == pytest.approx(m.dof_armature[master] * float(m.eq_data[eq][1]) ** 2)
+    if "allegro" in spec:
+        assert worst_bare > 10.0
 
 
 @pytest.mark.parametrize("spec", sorted(SPECS))

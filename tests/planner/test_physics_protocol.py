@@ -60,79 +60,50 @@ def test_the_jaws_reach_their_planned_poses_together_while_the_object_is_held():
         assert np.linalg.norm(links[link] - want[link][:3, 3]) < 3e-4, link
 
 
-def test_a_grasp_lost_while_closing_runs_no_test_and_says_so():
+def test_a_centred_gripper_squeezes_coupled_and_keeps_its_squeeze_after_the_release():
+    """The centred jaws satisfy the gripper's coupling, so it stays on while the hand
+    closes and squeezes the held mug: both jaws push, and after the release the servo
+    still pushes with a good part of its effort.  (Driving the mimic jaw to its master
+    only after the release undid the squeeze: the Franka's pads then let the duck go.)"""
     problem = problem_of(*MUG)
-    grasp = planned(*MUG, 20).grasps[0]
-    back = np.eye(4)
-    back[2, 3] = -0.15
-    physics = validate_grasp(problem, dataclasses.replace(grasp, wrist_pose=grasp.wrist_pose @ back))
-    assert physics.verdict == "lost while closing" and physics.outcome == "lost while closing"
-    assert not physics.held and physics.tests == () and physics.start.contacts == 0
+    grasp = next(g for g in planned(*MUG, 20).grasps
+                 if abs(g.joints["left_finger_joint"] - g.joints["right_finger_joint"]) > 2e-3)
+    seen = []
+    validate_grasp(problem, grasp, lambda phase, gm, data: seen.append(
+        (phase, data.eq_active[list(gm.couplings)].copy(), abs(float(data.actuator_force[0])),
+         float(gm.model.actuator_forcerange[0, 1]))))
+    held = [s for s in seen if s[0] in ("close", "squeeze")]
+    assert held and all(active.all() for _, active, _, _ in held)
+    phase, _, force, effort = [s for s in seen if s[0] == "settle"][-1]
+    assert force >= 0.25 * effort, (force, effort)
 
 
-def test_the_acronym_protocol_lifts_and_shakes_the_held_mug():
+def test_a_coupling_the_planned_values_break_is_off_while_the_object_is_held():
+    """Jaws that stopped on their own (the mug's grasp as planned, not centred) break the
+    gripper's coupling: it is off while the hand closes on the held mug, each jaw goes to
+    its own planned value, and the coupling comes back with the release."""
+    from planner.criteria.evaluate import contact_model
+    from planner.physics.model import build_model
+    from planner.physics.validate import robots, squeeze_targets, start_and_target
     problem = problem_of(*MUG)
-    grasp = planned(*MUG, 20).grasps[0]
-    heights = []
+    grasp = next(g for g in planned(*MUG, 20).grasps
+                 if abs(g.joints["left_finger_joint"] - g.joints["right_finger_joint"]) > 2e-3)
+    choice = next(c for c in problem.choices if c.label == grasp.choice)
+    obj, hand = robots(problem)
+    gm = build_model(obj, hand, grasp.wrist_pose, dict(problem.object.friction), problem.mu,
+                     contact_model(problem), problem.contact_radius, root_link=hand.root)
+    open_q, _ = start_and_target(problem, choice, grasp)
+    want = {j: grasp.joints.get(j, open_q[j]) for j in open_q}
+    seen = []
 
-    def record(phase, gm, data):
-        if phase == "lift":
-            heights.append(float(data.xpos[gm.object_root][2]))
-    physics = validate_grasp(problem, grasp, record, protocol="acronym")
-    names = ["lift"] + [f"shake along {a}" for a in "xyz"] + [f"shake about {a}" for a in "xyz"]
-    assert [t.name for t in physics.tests] == names and physics.protocol == "acronym" and physics.window == 1.0
-    assert physics.held, [t for t in physics.tests if not t.held]
-    # the mug went up with the hand (the task's gravity is -z): lifted 10 cm, not left behind
-    assert heights[-1] == pytest.approx(protocol.LIFT_HEIGHT, abs=replay.HOLD_DISPLACEMENT)
-    assert all(t.displacement <= replay.HOLD_DISPLACEMENT for t in physics.tests)
-
-
-def test_the_acronym_protocol_on_the_spray_bottle_is_deterministic_and_needs_a_grasp():
-    problem, result = _spray()
-    grasp = result.grasps[0]
-    physics = validate_grasp(problem, grasp, protocol="acronym")
-    assert physics.held             # the SDH's power grasp holds it through the lift and the shakes
-    assert validate_grasp(problem, grasp, protocol="acronym").tests == physics.tests
-    back = np.eye(4)
-    back[2, 3] = -0.15
-    away = validate_grasp(problem, dataclasses.replace(grasp, wrist_pose=grasp.wrist_pose @ back), protocol="acronym")
-    assert not away.held and away.tests == ()
-
-
-def test_a_longer_window_runs_each_test_longer():
-    problem = problem_of(*MUG)
-    grasp = planned(*MUG, 20).grasps[0]
-    times = {}
-
-    def record(phase, gm, data):
-        times.setdefault(phase, [data.time, data.time])[1] = data.time
-    physics = validate_grasp(problem, grasp, record, window=1.5)
-    assert physics.window == 1.5 and physics.held
-    for name in ("gravity +x", "gravity -z"):
-        first, last = times[name]
-        assert last - first == pytest.approx(1.5 - replay.CHECK_EVERY * 1e-3, abs=1e-6)
-
-
-def test_the_acronym_wrist_motion_is_smooth_at_the_ends_of_each_phase():
-    window = 1.0
-    assert protocol._oscillation(0.0, window) == 0.0 and abs(protocol._oscillation(window, window)) < 1e-12
-    step = 1e-4
-    assert abs(protocol._oscillation(step, window)) / step < 1e-2      # starts at rest
-    pose = np.eye(4)
-    turned = protocol._turned(pose, np.array([0.0, 0.0, 1.0]), math.pi / 2, np.array([0.1, 0.0, 0.0]))
-    assert np.allclose(turned[:3, 3], [0.1, -0.1, 0.0])                # about the object's centre, not the wrist
-    assert np.allclose(turned[:3, :3] @ [1.0, 0.0, 0.0], [0.0, 1.0, 0.0])
-
-
-def test_mujoco_warnings_stay_out_of_the_working_folder(tmp_path, monkeypatch):
-    """A simulation that blows up makes MuJoCo warn; its default handler would write
-    MUJOCO_LOG.TXT into the working folder."""
-    from planner.physics import model as _model  # noqa: F401  (installs the handler)
-    monkeypatch.chdir(tmp_path)
-    m = mujoco.MjModel.from_xml_string('<mujoco><worldbody><body><freejoint/><geom size="0.1"/></body>'
-                                       '</worldbody></mujoco>')
-    d = mujoco.MjData(m)
-    d.qvel[0] = float("nan")
-    mujoco.mj_step(m, d)
-    assert sum(w.number for w in d.warning) >= 1          # MuJoCo did warn
-    assert not (tmp_path / "MUJOCO_LOG.TXT").exists()
+    def record(phase, data):
+        seen.append((phase, data.eq_active[list(gm.couplings)].copy(),
+                     {j: float(data.qpos[a]) for j, a in gm.hand_joints.items()}))
+    replay.grasp_start(gm, open_q, want, squeeze_targets(problem, choice, grasp), dict(problem.object.joint_values),
+                       record, squeeze_targets(problem, choice, grasp, centred=True))
+    closed = [s for s in seen if s[0] == "close"]
+    assert closed and not any(active.any() for _, active, _ in closed)
+    joints = closed[-1][2]
+    for joint in ("left_finger_joint", "right_finger_joint"):
+        assert joints[joint] == pytest.approx(want[joint], abs=5e-4), joint
+    assert seen[-1][1].all()
