@@ -169,7 +169,7 @@ def _satisfied(gm: GraspModel, eq: int, planned: dict[str, float]) -> bool:
     q_master``, to ``COUPLED``): a centred gripper's jaws, which then close and squeeze
     coupled, as the gripper does."""
     model = gm.model
-    name = lambda joint: mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, int(joint))[5:]   # noqa: E731
+    name = lambda joint: (mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, int(joint)) or "")[5:]   # noqa: E731
     follower, master = name(model.eq_obj1id[eq]), name(model.eq_obj2id[eq])
     if follower not in planned or master not in planned:
         return False
