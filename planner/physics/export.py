@@ -25,11 +25,9 @@ from lxml import etree
 
 from gddl_lang.files.safe_io import write_atomic
 
-from planner.physics.parts import cache_for
-from planner.physics.model import GraspModel, build_model
+from planner.physics.model import GraspModel
 from planner.closing.centring import centred_grasp
-from planner.physics.validate import robots, squeeze_targets, start_and_target
-from planner.criteria.evaluate import contact_model
+from planner.physics.validate import grasp_model, squeeze_targets, start_and_target
 from planner.problem.model import Problem
 from planner.physics.robots import ModelError
 from planner.results.result import GraspResult
@@ -41,11 +39,8 @@ def export_scene(folder: str | os.PathLike, name: str, problem: Problem, grasp: 
     choice = next((c for c in problem.choices if c.label == grasp.choice), None)
     if choice is None:
         raise ModelError(f"unknown subconfiguration choice '{grasp.choice}'")
-    obj_robot, hand_robot = robots(problem)
     grasp = centred_grasp(problem, grasp)    # a coupled gripper's jaws at one value, as the replay has them
-    gm = build_model(obj_robot, hand_robot, grasp.wrist_pose, dict(problem.object.friction), problem.mu,
-                     contact_model(problem), problem.contact_radius, root_link=hand_robot.root,
-                     cache=cache_for(problem.roots))
+    gm = grasp_model(problem, grasp.wrist_pose, scenery=False)
     open_q, _ = start_and_target(problem, choice, grasp)
     planned = {j: grasp.joints.get(j, v) for j, v in open_q.items()}
     spec = gm.spec

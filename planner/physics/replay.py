@@ -145,7 +145,6 @@ def grasp_start(gm: GraspModel, open_q: dict[str, float], planned: dict[str, flo
     return data, start_of(gm, data)
 
 
-
 @contextmanager
 def _damped(gm: GraspModel, tau: float):
     """The object's free joint damped with time constant ``tau`` (s): a drag c m v and
@@ -180,7 +179,7 @@ def _satisfied(gm: GraspModel, eq: int, planned: dict[str, float]) -> bool:
 def _centre(gm: GraspModel, data: mujoco.MjData, ids: np.ndarray, q0: np.ndarray, q1: np.ndarray,
             couplings: list[int], record: Recorder | None) -> None:
     """The object free, over ``CENTRE_TIME`` on a cosine ramp, the servos' targets go from
-    ``q0`` to ``q1`` and each coupled (mimic) joint, driven kinematically, from its own
+    ``q0`` to ``q1`` and the mimic joint of each of ``couplings``, driven kinematically, from its own
     planned value to the value its coupling gives (``q = c0 + c1 q_master``): a coupled
     gripper's jaws come together and slide the object to the centre slowly, as the planner
     assumed, instead of snapping."""

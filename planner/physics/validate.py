@@ -42,6 +42,17 @@ def robots(problem: Problem) -> tuple[m.UrdfRobot, m.UrdfRobot]:
     return a.target(obj.kinematics), hand_robot(a, hand)
 
 
+def grasp_model(problem: Problem, wrist_pose: np.ndarray, scenery: bool = True) -> GraspModel:
+    """The replay's MuJoCo model of ``problem`` with the hand's root link at ``wrist_pose``
+    (4, 4, object frame, m): the problem's friction and contact model, concave meshes cut
+    into convex parts through the workspace's cache, and the environment when
+    ``scenery``.  Raises ModelError when MuJoCo cannot build it."""
+    obj_robot, hand_robot = robots(problem)
+    return build_model(obj_robot, hand_robot, wrist_pose, dict(problem.object.friction), problem.mu,
+                       contact_model(problem), problem.contact_radius, root_link=hand_robot.root,
+                       cache=cache_for(problem.roots), scenery=problem.environment if scenery else None)
+
+
 def _choice(problem: Problem, grasp: GraspResult) -> ChoiceModel | None:
     return next((c for c in problem.choices if c.label == grasp.choice), None)
 
@@ -144,12 +155,9 @@ def validate_grasp(problem: Problem, grasp: GraspResult, record=None, protocol: 
     if not problem.object.mass > 0:     # MuJoCo would invent one from the geometry
         return fail(f"the URDF of '{problem.object.name}' gives the object no mass (<inertial>): "
                     "its weight cannot be simulated")
-    obj_robot, hand_robot = robots(problem)
     planned_grasp, grasp = grasp, centred_grasp(problem, grasp)    # a coupled gripper's jaws together
     try:
-        gm = build_model(obj_robot, hand_robot, grasp.wrist_pose, dict(problem.object.friction), problem.mu,
-                         contact_model(problem), problem.contact_radius, root_link=hand_robot.root,
-                         cache=cache_for(problem.roots), scenery=problem.environment)
+        gm = grasp_model(problem, grasp.wrist_pose)
     except ModelError as error:
         return fail(str(error))
     object_q = dict(problem.object.joint_values)

@@ -64,13 +64,10 @@ def test_every_servo_rings_slower_than_the_time_step_resolves(spec):
     """omega dt <= 1 for each servo (omega = sqrt(kp / M), M the joint's inertia with its
     armature), the mimic jaws given their master's armature; without the armature the
     Allegro's 10 g links would ring about 40 times too fast for the step."""
-    from planner.criteria.evaluate import contact_model
-    from planner.physics.model import TIMESTEP, build_model
-    from planner.physics.validate import robots
+    from planner.physics.model import TIMESTEP
+    from planner.physics.validate import grasp_model
     problem, runs = replayed(spec)
-    obj, hand = robots(problem)
-    gm = build_model(obj, hand, runs[0][0].wrist_pose, dict(problem.object.friction), problem.mu,
-                     contact_model(problem), problem.contact_radius, root_link=hand.root)
+    gm = grasp_model(problem, runs[0][0].wrist_pose)
     m = gm.model
     worst_bare = 0.0
     for act in gm.actuators.values():
@@ -114,15 +111,10 @@ def test_the_allegros_refused_inertias_are_repaired_from_geometry_and_recorded()
 def test_the_franka_hand_is_replayed_from_inside_panda_urdf():
     """Only the hand below panda_hand is in the model: its finger joint is the one servo,
     its mimic the one coupling; the arm's links are not there."""
-    from planner.criteria.evaluate import contact_model
-    from planner.physics.model import build_model
-    from planner.physics.validate import robots
+    from planner.physics.validate import grasp_model
     problem, runs = replayed("duck.franka_lifts_duck")
     assert problem.hand.tree.root == "panda_hand"
-    obj, hand = robots(problem)
-    grasp = runs[0][0]
-    gm = build_model(obj, hand, grasp.wrist_pose, dict(problem.object.friction), problem.mu,
-                     contact_model(problem), problem.contact_radius, root_link=hand.root)
+    gm = grasp_model(problem, runs[0][0].wrist_pose)
     bodies = {gm.body_name(b) for b in range(gm.model.nbody)} - {"world", "wrist"}
     assert bodies - {gm.body_name(b) for b in gm.object_bodies} == {"panda_hand", "panda_hand_tcp",
                                                                   "panda_leftfinger", "panda_rightfinger"}

@@ -82,16 +82,12 @@ def test_a_coupling_the_planned_values_break_is_off_while_the_object_is_held():
     """Jaws that stopped on their own (the mug's grasp as planned, not centred) break the
     gripper's coupling: it is off while the hand closes on the held mug, each jaw goes to
     its own planned value, and the coupling comes back with the release."""
-    from planner.criteria.evaluate import contact_model
-    from planner.physics.model import build_model
-    from planner.physics.validate import robots, squeeze_targets, start_and_target
+    from planner.physics.validate import grasp_model, squeeze_targets, start_and_target
     problem = problem_of(*MUG)
     grasp = next(g for g in planned(*MUG, 20).grasps
                  if abs(g.joints["left_finger_joint"] - g.joints["right_finger_joint"]) > 2e-3)
     choice = next(c for c in problem.choices if c.label == grasp.choice)
-    obj, hand = robots(problem)
-    gm = build_model(obj, hand, grasp.wrist_pose, dict(problem.object.friction), problem.mu,
-                     contact_model(problem), problem.contact_radius, root_link=hand.root)
+    gm = grasp_model(problem, grasp.wrist_pose)
     open_q, _ = start_and_target(problem, choice, grasp)
     want = {j: grasp.joints.get(j, open_q[j]) for j in open_q}
     seen = []
